@@ -49,7 +49,9 @@ def test_testbench_on_local_ray_identical(tmp_path):
 def test_walk_tuning_generation_identical_serial_and_processes():
     from naokit.walk.tuning import tune
 
-    kw = dict(budget=4, algorithm="es-3+9", seed=1, seconds=1.0)
+    # two training seeds: the parallel run splits each candidate into one job per seed and
+    # merges them; the values and the trace must equal the serial run's
+    kw = dict(budget=4, algorithm="es-3+9", seed=1, seconds=1.0, train_seeds=[1, 2])
     serial = tune(**kw)
     ex = ProcessExecutor(2)
     try:
@@ -57,6 +59,7 @@ def test_walk_tuning_generation_identical_serial_and_processes():
     finally:
         ex.close()
     assert serial.history == par.history and serial.best_x == par.best_x and len(par.history) == 4
+    assert serial.trace == par.trace
 
 
 @pytest.mark.slow

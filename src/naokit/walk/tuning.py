@@ -293,6 +293,29 @@ def evaluate_vector(x: np.ndarray, seeds: list[int], fitness: str = "timing", se
     return float(np.mean(vals)), {"per_seed": details}
 
 
+def candidate_jobs(X: np.ndarray, indices, seeds: list[int], fitness: str, seconds: float) -> list:
+    """naokit.executor jobs for candidates X[indices]: one evaluate_vector(x, [s]) per (candidate,
+    seed), candidate-major; `merge_seeds(results, len(seeds))` turns them back into one result
+    per candidate."""
+    from naokit.executor import Job
+
+    return [Job(f"candidate{i}-seed{s}", evaluate_vector, (X[i], [s], fitness, seconds), seed=s)
+            for i in indices for s in seeds]
+
+
+def merge_seeds(results: list[tuple[float, dict]], n_seeds: int) -> list[tuple[float, dict]]:
+    """Per-(candidate, seed) results of evaluate_vector(x, [s]) -> one evaluate_vector(x, seeds)
+    result per candidate (mean over the seeds, details in seed order)."""
+    merged = []
+    for k in range(0, len(results), n_seeds):
+        part = results[k:k + n_seeds]
+        if any("per_seed" not in d for _, d in part):  # rejected parameters: same for every seed
+            merged.append(part[0])
+            continue
+        merged.append((float(np.mean([v for v, _ in part])), {"per_seed": [d["per_seed"][0] for _, d in part]}))
+    return merged
+
+
 # ---- the tuning run ---------------------------------------------------------------------------
 @dataclass
 class TuneResult:
@@ -413,13 +436,15 @@ def tune(budget: int = 24, algorithm: str = "es-3+9", seed: int = 1, train_seeds
             X = X[:left]
         todo = list(range(len(batch_vals), len(X)))
         if parallel and len(todo) > 1:
-            from naokit.executor import Job, run_jobs
+            from naokit.executor import run_jobs
 
-            sweep = run_jobs([Job(f"candidate{i}", evaluate_vector, (X[i], train, fitness, seconds)) for i in todo],
-                             executor, close=False)
+            # one job per (candidate, training seed): finer jobs keep every worker busy to the end
+            # of the generation; the per-seed values are averaged in seed order exactly as
+            # evaluate_vector does, so the result does not depend on the executor
+            sweep = run_jobs(candidate_jobs(X, todo, train, fitness, seconds), executor, close=False)
             if sweep.failures:
                 raise InputError(f"walk tuning: candidate evaluation failed ({sweep.failures[0]['error']})")
-            done = iter(sweep.results)
+            done = iter(merge_seeds(sweep.results, len(train)))
         else:
             done = None
         for i in todo:
