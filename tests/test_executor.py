@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import socket
 import sys
 from pathlib import Path
 
@@ -135,14 +134,10 @@ def test_ray_not_installed_is_a_clear_error(monkeypatch):
         make_executor(ray=True)
 
 
-def test_unreachable_ray_address_is_a_clear_error_not_a_hang():
+def test_unreachable_ray_address_is_a_clear_error_not_a_hang(unused_tcp_port):
     pytest.importorskip("ray")
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()  # nothing listens there now
     with pytest.raises(DeviceError, match="not reachable"):
-        make_executor(ray=f"127.0.0.1:{port}")
+        make_executor(ray=f"127.0.0.1:{unused_tcp_port}")  # nothing listens there
     with pytest.raises(InputError, match="HOST:PORT"):
         make_executor(ray="not an address")
     assert issubclass(DeviceError, NaokitError)

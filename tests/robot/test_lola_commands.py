@@ -59,13 +59,8 @@ def test_walk_run_over_lola_runs_the_engine_at_12_ms(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_walk_straight_over_lola_with_sim_truth(tmp_path, capsys):
-    import socket
-
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    tport = s.getsockname()[1]
-    s.close()
+def test_walk_straight_over_lola_with_sim_truth(tmp_path, capsys, unused_tcp_port):
+    tport = unused_tcp_port
     srv, th, path = _serve(tmp_path, truth_port=tport)
     try:
         assert main(["walk", "straight", "--robot", f"lola:{path}", "--distance", "250", "--speed", "150",
@@ -86,13 +81,8 @@ def test_walk_straight_on_a_robot_checks_the_end_point_before_walking(tmp_path, 
 
 
 @pytest.mark.slow
-def test_legs_calibrate_over_lola_matches_injected_offsets(tmp_path, capsys):
-    import socket
-
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    tport = s.getsockname()[1]
-    s.close()
+def test_legs_calibrate_over_lola_matches_injected_offsets(tmp_path, capsys, unused_tcp_port):
+    tport = unused_tcp_port
     srv, th, path = _serve(tmp_path, fixture="template_torso", inject="2", truth_port=tport)
     try:
         assert main(["legs", "calibrate", "--robot", f"lola:{path}", "--sim-truth", f"127.0.0.1:{tport}",

@@ -72,18 +72,14 @@ def test_second_client_is_refused_clearly(served):
     assert srv.stats.refused_clients == 1
 
 
-def test_missing_socket_and_bad_urls(tmp_path):
+def test_missing_socket_and_bad_urls(tmp_path, unused_tcp_port):
     with pytest.raises(DeviceError, match="no such socket"):
         open_robot(f"lola:{tmp_path / 'nothing'}")
     for bad in ("lola+tcp://host", "lola+tcp://h:99999", "robot", "lola+tcp://h:x"):
         with pytest.raises(Exception, match="--robot"):
             parse_robot_url(bad)
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
     with pytest.raises(DeviceError, match="refused"):
-        open_robot(f"lola+tcp://127.0.0.1:{port}")
+        open_robot(f"lola+tcp://127.0.0.1:{unused_tcp_port}")
 
 
 def test_missed_deadlines_trigger_the_safe_stop(served):

@@ -28,21 +28,13 @@ def server():
     srv.server_close()
 
 
-def post(base, path, obj):
-    req = urllib.request.Request(base + path, data=json.dumps(obj).encode(), method="POST",
-                                 headers={"Content-Type": "application/json"})
-    try:
-        with urllib.request.urlopen(req) as r:
-            return r.status, json.loads(r.read())
-    except urllib.error.HTTPError as e:
-        return e.code, json.loads(e.read())
 
 
-def test_api_rejects_bad_input(server):
-    assert post(server, "/servo/api/pid", {"p": "0x1ffff", "i": 0, "d": 0})[0] == 400
-    status, body = post(server, "/servo/api/position", {"deg": "abc"})
+def test_api_rejects_bad_input(server, post_json):
+    assert post_json(server, "/servo/api/pid", {"p": "0x1ffff", "i": 0, "d": 0})[0] == 400
+    status, body = post_json(server, "/servo/api/position", {"deg": "abc"})
     assert status == 400 and "deg" in body["error"]
-    status, body = post(server, "/servo/api/position", {"deg": 170})
+    status, body = post_json(server, "/servo/api/position", {"deg": 170})
     assert status == 200 and "clamped" in body["warning"]
 
 

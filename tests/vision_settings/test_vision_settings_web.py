@@ -2,7 +2,6 @@
 simulated camera behind a real localhost HTTP server."""
 
 import argparse
-import json
 import urllib.request
 
 import pytest
@@ -29,18 +28,11 @@ def server(tmp_path):
     srv.server_close()
 
 
-def post(base, path, obj):
-    req = urllib.request.Request(base + path, data=json.dumps(obj).encode(), method="POST")
-    try:
-        with urllib.request.urlopen(req) as r:
-            return r.status, json.loads(r.read())
-    except urllib.error.HTTPError as e:
-        return e.code, json.loads(e.read())
 
 
-def test_api_rejects_bad_regions(server):
+def test_api_rejects_bad_regions(server, post_json):
     base, path = server
-    status, body = post(base, "/camera/api/regions", {"regions": [{"color": "red", "x": 300, "y": 0, "w": 50, "h": 5}]})
+    status, body = post_json(base, "/camera/api/regions", {"regions": [{"color": "red", "x": 300, "y": 0, "w": 50, "h": 5}]})
     assert status == 400 and "outside the 320x240 image" in body["error"]
     assert not path.exists()
     with urllib.request.urlopen(base + "/camera/image.png") as r:

@@ -207,16 +207,22 @@ class GameControlData:
 _ENUM_FIELDS = ("state", "game_phase", "set_play", "competition_type", "competition_phase")
 
 
-def decode(data: bytes) -> GameControlData:
-    """Decode one RoboCupGameControlData packet of any supported version (12-19), dispatching on
-    the version byte; the header and the exact length are checked."""
+def _checked_header(data, header: bytes, what: str) -> bytes:
+    """`data` as bytes, with its 4-byte header and the version byte after it present."""
     if not isinstance(data, (bytes, bytearray, memoryview)):
         raise PacketError(f"expected bytes, got {type(data).__name__}")
     data = bytes(data)
     if len(data) < 5:
-        raise PacketError(f"packet too short ({len(data)} bytes) to hold header and version")
-    if data[:4] != HEADER:
-        raise PacketError(f"bad header {data[:4]!r}, expected {HEADER!r}")
+        raise PacketError(f"{what} too short ({len(data)} bytes) to hold header and version")
+    if data[:4] != header:
+        raise PacketError(f"bad {what} header {data[:4]!r}, expected {header!r}")
+    return data
+
+
+def decode(data: bytes) -> GameControlData:
+    """Decode one RoboCupGameControlData packet of any supported version (12-19), dispatching on
+    the version byte; the header and the exact length are checked."""
+    data = _checked_header(data, HEADER, "packet")
     version = data[4]
     layout = LAYOUTS.get(version)
     if layout is None:
@@ -374,11 +380,7 @@ def encode_return(r: ReturnData, version: int | None = None) -> bytes:
 
 def decode_return(data: bytes) -> ReturnData:
     """Decode return data of version 3 or 4 (dispatching on the version byte; exact length)."""
-    data = bytes(data)
-    if len(data) < 5:
-        raise PacketError(f"return packet too short ({len(data)} bytes)")
-    if data[:4] != RETURN_HEADER:
-        raise PacketError(f"bad return header {data[:4]!r}, expected {RETURN_HEADER!r}")
+    data = _checked_header(data, RETURN_HEADER, "return packet")
     ver = data[4]
     if ver not in RETURN_SIZES:
         raise PacketError(f"unsupported return version {ver} (supported: 3, 4)")

@@ -113,17 +113,21 @@ def _ok(g: _Geometry, k: int, a: float, prune: bool) -> bool:
     return not prune or (g.lower[k] - 1e-12 <= a <= g.upper[k] + 1e-12)
 
 
+def _knees(g: _Geometry, hip_to_ankle: np.ndarray, prune: bool) -> list[float]:
+    """Knee angles (law of cosines, both bends) that put the ankle at distance |hip_to_ankle|
+    from the hip; out-of-reach distances give the straight knee."""
+    dist = math.sqrt(float(hip_to_ankle @ hip_to_ankle))
+    ck = (dist**2 - g.l1**2 - g.l2**2) / (2.0 * g.l1 * g.l2)
+    k0 = math.acos(min(1.0, max(-1.0, ck)))
+    return [k for k in ((k0, -k0) if k0 > 0 else (k0,)) if _ok(g, 3, k, prune)]
+
+
 def _candidates_full(g: _Geometry, pose: np.ndarray, prune: bool) -> list[np.ndarray]:
     r_foot = pose[:3, :3]
     ankle = pose[:3, 3] + r_foot[:, 2] * g.foot
     p = r_foot.T @ (g.hip - ankle)  # hip in the ankle frame
-    dist = math.sqrt(float(p @ p))
-    ck = (dist**2 - g.l1**2 - g.l2**2) / (2.0 * g.l1 * g.l2)
-    k0 = math.acos(min(1.0, max(-1.0, ck)))
     out = []
-    for knee in (k0, -k0) if k0 > 0 else (k0,):
-        if not _ok(g, 3, knee, prune):
-            continue
+    for knee in _knees(g, p, prune):
         vx, vz = -g.l1 * math.sin(knee), g.l1 * math.cos(knee) + g.l2
         for sign in (1.0, -1.0):
             ar = float(math.atan2(sign * p[1], sign * p[2]))
@@ -144,13 +148,8 @@ def _candidates_fixed_hyp(g: _Geometry, pose: np.ndarray, hyp: float, prune: boo
     ankle = pose[:3, 3] + r_foot[:, 2] * g.foot
     r_hyp = _rx(g.alpha) @ _rz(hyp) @ _rx(-g.alpha)
     qv = r_hyp.T @ (ankle - g.hip)  # ankle in the pelvis frame
-    dist = math.sqrt(float(qv @ qv))
-    ck = (dist**2 - g.l1**2 - g.l2**2) / (2.0 * g.l1 * g.l2)
-    k0 = math.acos(min(1.0, max(-1.0, ck)))
     out = []
-    for knee in (k0, -k0) if k0 > 0 else (k0,):
-        if not _ok(g, 3, knee, prune):
-            continue
+    for knee in _knees(g, qv, prune):
         vx, vz = -g.l2 * math.sin(knee), -g.l1 - g.l2 * math.cos(knee)
         for sign in (1.0, -1.0):
             hr = float(math.atan2(sign * qv[1], -sign * qv[2]))
