@@ -51,7 +51,7 @@ def test_walk_tuning_generation_identical_serial_and_processes():
 
     # two training seeds: the parallel run splits each candidate into one job per seed and
     # merges them; the values and the trace must equal the serial run's
-    kw = dict(budget=4, algorithm="es-3+9", seed=1, seconds=1.0, train_seeds=[1, 2])
+    kw = dict(budget=4, algorithm="es-3+9", seed=1, seconds=1.0, train_seeds=[1, 2], heldout_seeds=[7, 8])
     serial = tune(**kw)
     ex = ProcessExecutor(2)
     try:
@@ -59,7 +59,7 @@ def test_walk_tuning_generation_identical_serial_and_processes():
     finally:
         ex.close()
     assert serial.history == par.history and serial.best_x == par.best_x and len(par.history) == 4
-    assert serial.trace == par.trace
+    assert serial.trace == par.trace and serial.heldout == par.heldout and len(par.heldout["tuned"]) == 2
 
 
 @pytest.mark.slow

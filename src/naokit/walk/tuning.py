@@ -463,16 +463,28 @@ def tune(budget: int = 24, algorithm: str = "es-3+9", seed: int = 1, train_seeds
                      best.x.tolist(), _report_subset(vector_to_params(best.x)), [r.value for r in opt.history],
                      resumed, str(path) if path else None, trace=trace)
     if heldout_seeds:
-        res.heldout = evaluate_heldout(best.x, heldout_seeds, fitness, seconds)
+        res.heldout = evaluate_heldout(best.x, heldout_seeds, fitness, seconds, executor if parallel else None)
     return res
 
 
-def evaluate_heldout(x: np.ndarray, seeds: list[int], fitness: str = "timing", seconds: float = 10.0) -> dict:
-    """The engine defaults vs the parameters `x` on seeds the tuning did not use."""
+def evaluate_heldout(x: np.ndarray, seeds: list[int], fitness: str = "timing", seconds: float = 10.0,
+                     executor=None) -> dict:
+    """The engine defaults vs the parameters `x` on seeds the tuning did not use (`executor`:
+    the 2 x len(seeds) walks as independent jobs; same numbers as serial)."""
+    X = np.array([params_to_vector(WalkParams()), np.asarray(x, dtype=float)])
+    if executor is not None:
+        from naokit.executor import run_jobs
+
+        sweep = run_jobs(candidate_jobs(X, [0, 1], list(seeds), fitness, seconds), executor, close=False)
+        if sweep.failures:
+            raise InputError(f"walk tuning: held-out evaluation failed ({sweep.failures[0]['error']})")
+        flat = sweep.results  # candidate-major: defaults on every seed, then x on every seed
+        pairs = [(flat[k], flat[len(seeds) + k]) for k in range(len(seeds))]
+    else:
+        pairs = [(evaluate_vector(X[0], [s], fitness, seconds), evaluate_vector(X[1], [s], fitness, seconds))
+                 for s in seeds]
     d_vals, t_vals, d_falls, t_falls = [], [], 0, 0
-    for s in seeds:
-        dv, dd = evaluate_vector(params_to_vector(WalkParams()), [s], fitness, seconds)
-        tv, td = evaluate_vector(np.asarray(x, dtype=float), [s], fitness, seconds)
+    for (dv, dd), (tv, td) in pairs:
         d_vals.append(dv)
         t_vals.append(tv)
         d_falls += _fell(dd)
