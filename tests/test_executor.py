@@ -143,8 +143,8 @@ def test_unreachable_ray_address_is_a_clear_error_not_a_hang(unused_tcp_port):
     assert issubclass(DeviceError, NaokitError)
 
 
-@pytest.mark.slow
 def test_local_ray_identical_to_serial(tmp_path):
+    """A real local Ray (started by the executor, 2 CPUs): same results, a failing job named."""
     pytest.importorskip("ray")
     seeds = range(6)
     serial = run_jobs(jobs_for(seeded_work, seeds), SerialExecutor())
@@ -152,3 +152,11 @@ def test_local_ray_identical_to_serial(tmp_path):
     assert ray_sweep.to_json()["executor"]["kind"] == "ray"
     assert [f["seed"] for f in ray_sweep.failures] == [3]
     assert [r for i, r in enumerate(ray_sweep.results) if i != 3] == [r for i, r in enumerate(serial.results) if i != 3]
+
+
+def test_ray_not_installed_is_one_clear_line(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` raises ImportError, as without Ray
+    with pytest.raises(InputError, match=r"pip install 'naokit\[ray\]'"):
+        make_executor(workers=2, ray=True)
