@@ -68,7 +68,12 @@ def register(sub) -> None:
 
     g = sub.add_parser("game", help="a small simulated game: GameController stand-in, team messages, decision")
     g.add_argument("--sim", action="store_true", default=True, help="run on the built-in simulation (default)")
-    g.add_argument("--players", type=cc.int_range(1, 5), default=3, help="field players of the own team, 1..5 (default: 3)")
+    g.add_argument("--players", type=cc.int_range(1, 7), default=3,
+                   help="players of the own team: 1..5 on the walk-time model, 1..7 with --opponents (default: 3)")
+    g.add_argument("--opponents", type=cc.int_range(0, 7), default=None,
+                   help="opponent robots 0..7: play with every robot in one MuJoCo world on its own walking "
+                        "engine (naokit.sim.world_game; e.g. 4 for 4 v 4, 7 for 7 v 7) instead of the walk-time model")
+    g.add_argument("--field", default=None, help="with --opponents: field model (default: hsl2026-small)")
     g.add_argument("--seconds", type=cc.positive_float("s", 3600), default=60.0, help="simulated game time [s] (default: 60)")
     g.add_argument("--seed", type=cc.seed, default=1, help="random seed of the perception noise (default: 1)")
     g.add_argument("--gc-version", type=cc.int_range(12, 19), default=18, help="RoboCupGameControlData version 12-19 (default: 18)")
@@ -244,9 +249,30 @@ def _game(args) -> int:
     from naokit.behavior.config import load_config
     from naokit.behavior.demo import run_game
 
+    if args.opponents is not None:
+        return _world_game(args, load_config(args.config))
+    if args.field is not None:
+        raise InputError("--field needs --opponents (the walk-time-model game has no field option)")
+
     res = run_game(players=args.players, seconds=args.seconds, seed=args.seed, out_dir=args.out,
                    gc_version=args.gc_version, team=args.team, gc_port=args.gc_port,
                    return_port=args.return_port, cfg=load_config(args.config))
     text = res.summary + "\n" + "\n".join(f"  {k}: {v}" for k, v in res.files.items())
     _emit(dataclasses.asdict(res), args.json, text)
+    return 0
+
+
+def _world_game(args, cfg) -> int:
+    from naokit.fileio import atomic_write_json
+    from naokit.sim.world_game import run_world_game
+
+    out = Path(args.out)
+    res = run_world_game(players=args.players, opponents=args.opponents, seconds=args.seconds, field_name=args.field,
+                         seed=args.seed, gc_version=args.gc_version, team=args.team, gc_port=args.gc_port,
+                         return_port=args.return_port, cfg=cfg,
+                         progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
+    d = res.to_json()
+    out.mkdir(parents=True, exist_ok=True)
+    d["files"] = {"json": str(atomic_write_json(out / "world_game.json", d))}
+    _emit(d, args.json, res.summary + f"\n  json: {d['files']['json']}")
     return 0

@@ -72,12 +72,22 @@ def _schedule(t: float, seconds: float) -> int:
     return 4
 
 
+def gc_packet(gc_version: int, team: int, opponent_team: int, t: float, seconds: float, packet_no: int,
+              players: int, score: int = 0, penalties: dict | None = None):
+    """The GameController stand-in's packet at game time `t` (schedule: `_schedule`)."""
+    pkt = gc.make_packet(gc_version, (team, opponent_team), state=_schedule(t, seconds),
+                         packet_number=packet_no, players_per_team=players,
+                         secs_remaining=int(max(seconds - t, 0)), penalties=penalties or {})
+    pkt.teams[0].score = score
+    return pkt
+
+
 def run_game(players: int = 3, seconds: float = 60.0, seed: int = 1, out_dir: str | Path = "out/game",
              gc_version: int = 18, team: int = 5, opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
              return_port: int = gc.GAMECONTROLLER_RETURN_PORT, team_port_override: int | None = None,
              penalty_at: float = 25.0, render: bool = True, cfg: BehaviorConfig | None = None) -> GameDemoResult:
     if not 1 <= players <= 5:
-        raise InputError(f"--players must be 1..5, got {players}")
+        raise InputError(f"--players must be 1..5 on the walk-time model (1..7 with --opponents), got {players}")
     if gc_version not in gc.LAYOUTS:
         raise InputError(f"--gc-version must be one of {list(gc.SUPPORTED_VERSIONS)}")
     if seconds < 15:
@@ -120,11 +130,8 @@ def run_game(players: int = 3, seconds: float = 60.0, seed: int = 1, out_dir: st
                 pen = {}
                 if penalty_at <= t < penalty_at + 10.0 and players >= 2:
                     pen[(team, 2)] = (7 if gc_version <= 18 else 5, int(penalty_at + 10.0 - t))
-                pkt = gc.make_packet(gc_version, (team, opponent_team), state=_schedule(t, seconds),
-                                     packet_number=packet_no, players_per_team=players,
-                                     secs_remaining=int(max(seconds - t, 0)), penalties=pen)
-                pkt.teams[0].score = score
-                data = gc.encode(pkt)
+                data = gc.encode(gc_packet(gc_version, team, opponent_team, t, seconds, packet_no, players,
+                                           score=score, penalties=pen))
                 for a in addrs:
                     gc_ep.send(data, (a, gc_port))
                 packet_no, gc_sent, next_gc = packet_no + 1, gc_sent + 1, next_gc + 0.5

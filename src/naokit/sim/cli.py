@@ -7,6 +7,8 @@
                     [--camera-offset-deg ROLL TILT PAN] [--offsets FILE|SEED|none] [--seed N] [--json]
     naokit sim template --offsets FILE|SEED|none [--sigma-deg 1.0] [--json]
         JSON: {"currents_A": {leg motor: mean current}, "sum_A": float}
+    naokit sim getup --from front|back [--trials 10] [--seed 1] [--realism realistic] [--json]
+        JSON: {"from", "trials", "successes", "median_time_s", "runs": [...]}
     naokit sim serve-lola --socket PATH | --tcp HOST:PORT [--inject SEED|FILE] [--fixture template]
                     [--body v6] [--as-fast-as-client] [--truth HOST:PORT] [--once] [--seconds S]
         the simulated NAO served through LoLA (naokit.sim.lola_server)
@@ -100,6 +102,14 @@ def register(sub) -> None:
     add_realism_args(tp)
     tp.set_defaults(func=_template)
 
+    gu = s.add_parser("getup", help="get-up trials from the front or back (keyframe motions, naokit.sim.getup)")
+    gu.add_argument("--from", dest="side", required=True, help="front or back: the side the robot lies on")
+    gu.add_argument("--trials", type=cc.int_range(1, 1000), default=10, help="number of trials, seeds S..S+N-1 (default: 10)")
+    gu.add_argument("--seed", type=cc.seed, default=1, help="seed of the first trial (default: 1)")
+    gu.add_argument("--json", action="store_true", help="print one JSON object")
+    add_realism_args(gu, "realistic")
+    gu.set_defaults(func=_getup)
+
     from naokit.sim.lola_server import register_cli as _register_serve_lola
 
     _register_serve_lola(s)  # naokit sim serve-lola (naokit.sim.lola_server)
@@ -176,4 +186,18 @@ def _template(args) -> int:
     text = (f"template currents (standLC, {args.settle:g} s settle, {args.average:g} s mean), injected leg offsets "
             f"rms {float(np.sqrt(np.mean(offs[leg_idx] ** 2))):.2f} deg:\n{rows}\n  {'sum':<14} {r.sum_A:6.3f} A")
     emit(out, args.json, text)
+    return 0
+
+
+def _getup(args) -> int:
+    from naokit.cli import emit
+    from naokit.sim.getup import run_getup
+
+    res = run_getup(args.side, args.trials, seed=args.seed,
+                    progress=None if args.json else (lambda t: print(
+                        f"  seed {t.seed}: " + (f"up after {t.time_s:.2f} s" if t.success else "FAILED"), flush=True)))
+    out = res.to_json()
+    med = f"{res.median_time_s:.2f} s" if res.median_time_s is not None else "-"
+    emit(out, args.json, f"get-up from the {res.side}: {res.successes}/{res.trials} stood up "
+                         f"(median {med}), seeds {args.seed}..{args.seed + args.trials - 1}, realism {res.realism}")
     return 0

@@ -1,0 +1,119 @@
+"""Keyframe motions: joint-space interpolation through key postures, driven through the
+`Robot` port (position targets + stiffness), one target per control cycle.
+
+A `KeyFrame` is a full posture (26,) [rad], a stiffness vector (26,) in [0, 1] and the time
+[s] to move there from the previous frame. `KeyframePlayer(robot, frames)` starts from the
+robot's *measured* joint angles (so a motion can begin from whatever pose the robot is in), clips the key postures to the
+joint ranges
+and interpolates each joint with a smooth step (zero velocity at every key posture); the
+stiffness is interpolated linearly. `cycle()` commands one control cycle and returns True
+while the motion runs; the caller steps the robot (as for the walking engine).
+
+`pose(...)` builds a symmetric posture from left-side values in degrees (the right side is
+mirrored: roll and yaw joints change sign), which is how key postures are written here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from naokit.robot.description import load_description
+from naokit.robot.port import JOINT_INDEX, JOINT_NAMES, Robot
+
+N = len(JOINT_NAMES)
+_MIRROR_SIGN = {"ShoulderPitch": 1, "ShoulderRoll": -1, "ElbowYaw": -1, "ElbowRoll": -1, "WristYaw": -1,
+                "Hand": 1, "HipYawPitch": 1, "HipRoll": -1, "HipPitch": 1, "KneePitch": 1,
+                "AnklePitch": 1, "AnkleRoll": -1}
+ARM = ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw", "Hand")
+LEG = ("HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll")
+
+
+def pose(head=(0.0, 0.0), arm=(90.0, 10.0, -90.0, -10.0, 0.0, 0.0), leg=(0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+         right_arm=None, right_leg=None) -> np.ndarray:
+    """Posture (26,) [rad] from degrees: head (yaw, pitch); arm/leg as the LEFT side's values
+    in `ARM`/`LEG` order, mirrored to the right unless `right_arm`/`right_leg` (also given
+    as left-side values, mirrored) say otherwise."""
+    q = np.zeros(N)
+    q[JOINT_INDEX["HeadYaw"]], q[JOINT_INDEX["HeadPitch"]] = math.radians(head[0]), math.radians(head[1])
+    for names, left, right in ((ARM, arm, right_arm or arm), (LEG, leg, right_leg or leg)):
+        if len(left) != 6 or len(right) != 6:
+            raise ValueError("pose: arm and leg take 6 values each")
+        for suf, lv, rv in zip(names, left, right, strict=True):
+            q[JOINT_INDEX["L" + suf]] = math.radians(lv)
+            q[JOINT_INDEX["R" + suf]] = _MIRROR_SIGN[suf] * math.radians(rv)
+    return q
+
+
+def stiffness(legs: float = 1.0, arms: float = 1.0, head: float = 0.6) -> np.ndarray:
+    s = np.empty(N)
+    for i, n in enumerate(JOINT_NAMES):
+        s[i] = head if n.startswith("Head") else legs if n[1:] in LEG else arms
+    return s
+
+
+@dataclass(frozen=True)
+class KeyFrame:
+    duration: float  # [s] from the previous key posture to this one
+    angles: np.ndarray  # (26,) [rad]
+    stiffness: np.ndarray  # (26,) in [0, 1]
+    name: str = ""
+
+
+def total_duration(frames: list[KeyFrame]) -> float:
+    return float(sum(f.duration for f in frames))
+
+
+class KeyframePlayer:
+    """Plays `frames` on `robot`, one command per control cycle (see the module docstring)."""
+
+    def __init__(self, robot: Robot, frames: list[KeyFrame], start: np.ndarray | None = None) -> None:
+        if not frames:
+            raise ValueError("KeyframePlayer: no key frames")
+        for f in frames:
+            if f.duration < 0 or f.angles.shape != (N,) or f.stiffness.shape != (N,):
+                raise ValueError(f"KeyframePlayer: bad key frame {f.name!r}")
+        self.robot = robot
+        lo, hi = load_description().limits()
+        # key postures are written in round degrees: keep them inside this body's joint ranges
+        self.frames = [KeyFrame(f.duration, np.clip(f.angles, lo, hi), f.stiffness, f.name) for f in frames]
+        self.dt = float(robot.dt)
+        q0 = np.asarray(robot.joint_angles(), dtype=float).copy() if start is None else np.asarray(start, float)
+        self._from = q0
+        self._s_from = self.frames[0].stiffness
+        self.index = 0
+        self.t = 0.0  # time in the current segment [s]
+        self.elapsed = 0.0
+        self.done = False
+
+    @property
+    def current(self) -> str:
+        return self.frames[min(self.index, len(self.frames) - 1)].name
+
+    def target(self) -> tuple[np.ndarray, np.ndarray]:
+        f = self.frames[self.index]
+        u = 1.0 if f.duration <= 0 else min(1.0, self.t / f.duration)
+        w = u * u * (3.0 - 2.0 * u)
+        return self._from + w * (f.angles - self._from), self._s_from + u * (f.stiffness - self._s_from)
+
+    def cycle(self) -> bool:
+        """Command one control cycle; False once the last key posture has been reached."""
+        if self.done:
+            f = self.frames[-1]
+            self.robot.command(f.angles, f.stiffness)
+            return False
+        self.t += self.dt
+        self.elapsed += self.dt
+        q, s = self.target()
+        self.robot.command(q, s)
+        f = self.frames[self.index]
+        if self.t >= f.duration - 1e-9:
+            self._from, self._s_from = f.angles, f.stiffness
+            self.index += 1
+            self.t = 0.0
+            if self.index >= len(self.frames):
+                self.done = True
+                self.index = len(self.frames) - 1
+        return True

@@ -1,0 +1,186 @@
+"""Get-up trials in the MuJoCo simulator: the robot lies on its front or back and stands up
+with the keyframe get-up of `naokit.motion.getup`, driven through the `Robot` port.
+
+`run_getup(side, trials, seed=1, realism=None) -> GetupResult` with `successes`,
+`median_time_s` and per-trial `GetupTrial`s. Trial k uses seed `seed + k`; from it come:
+the lying pose (heading uniform in [-180, 180) deg, roll +-10 deg and pitch +-8 deg around
+lying flat, joint angles of the lying posture +-6 deg, arms and legs in one of three lying
+postures), the encoder offsets (`Faults.from_seed`, 1 deg) and, under ``--realism
+realistic``, the physical variation of `naokit.sim.realism` (turf friction and compliance,
+gear friction, battery, sensor noise).
+
+A trial: the robot is dropped 2 cm above the floor in the lying pose and settles softly for
+1 s; then `GetUp` (the side from the IMU, as on the robot) plays its key frames; afterwards
+the robot holds walkingStand. Success: the torso is upright (tilt < `UPRIGHT_TILT_DEG`) with
+the torso origin above `UPRIGHT_HEIGHT` within `TIMEOUT_S` of the start, and stays so for
+`HOLD_S` seconds. `time_s` = from the start of the motion until it was upright (the start
+of the 2 s hold).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from dataclasses import asdict, dataclass, field
+
+import mujoco
+import numpy as np
+
+from naokit.errors import InputError
+from naokit.motion.getup import SIDES, GetUp
+from naokit.motion.keyframes import pose
+from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
+from naokit.robot.postures import posture
+from naokit.sim.faults import Faults
+from naokit.sim.realism import Realism
+from naokit.sim.realism import current as current_realism
+from naokit.sim.robot import SimRobot
+from naokit.sim.sensors import ImuFilter
+
+UPRIGHT_TILT_DEG = 25.0
+UPRIGHT_HEIGHT = 0.27  # [m] torso origin above the floor (walkingStand: about 0.33 m)
+HOLD_S = 2.0
+TIMEOUT_S = 15.0
+SETTLE_S = 1.0
+MAX_TRIALS = 1000
+
+# lying postures (degrees, naokit.motion.keyframes.pose): arms along the body / ahead / bent
+_LYING = {
+    "front": [pose((0, -20), (90, 10, -90, -10, 0, 0), (0, 0, 0, 0, 0, 0)),
+              pose((0, -20), (-60, 30, 0, -10, 0, 0), (0, 5, -10, 10, 0, 0)),
+              pose((0, -20), (40, 40, -60, -60, 0, 0), (-10, 10, -20, 30, 10, 0))],
+    "back": [pose((0, 20), (90, 10, -90, -10, 0, 0), (0, 0, 0, 0, 0, 0)),
+             pose((0, 20), (110, 40, 0, -10, 0, 0), (0, 5, -10, 10, 0, 0)),
+             pose((0, 20), (70, 40, -60, -60, 0, 0), (-10, 10, -20, 30, 10, 0))],
+}
+
+
+@dataclass
+class GetupTrial:
+    seed: int
+    success: bool
+    time_s: float | None  # motion start -> upright
+    yaw_deg: float
+    final_tilt_deg: float
+    final_height_m: float
+    detected: str | None  # the side GetUp read from the IMU
+
+
+@dataclass
+class GetupResult:
+    side: str
+    trials: int
+    successes: int
+    median_time_s: float | None
+    seed: int
+    realism: str
+    runs: list[GetupTrial] = field(default_factory=list)
+
+    def to_json(self) -> dict:
+        d = asdict(self)
+        d["from"] = d.pop("side")
+        return d
+
+
+def lay_down(robot: SimRobot, side: str, rng: np.random.Generator, x: float = 0.0, y: float = 0.0) -> float:
+    """Put `robot` lying on `side` at (x, y) in a seeded lying pose; returns the heading [rad]."""
+    yaw = float(rng.uniform(-math.pi, math.pi))
+    roll = math.radians(float(rng.uniform(-10, 10)))
+    pitch = math.radians(90.0 + float(rng.uniform(-8, 8))) * (1.0 if side == "front" else -1.0)
+    q = _LYING[side][int(rng.integers(len(_LYING[side])))] + np.radians(rng.uniform(-6, 6, len(JOINT_NAMES)))
+    lo, hi = robot._desc.limits()
+    q = np.clip(q, lo, hi)
+    q[JOINT_INDEX["RHipYawPitch"]] = q[JOINT_INDEX["LHipYawPitch"]]
+    robot.place(x, y, 0.0, "walkingStand")
+    m, d = robot.model, robot.data
+    d.qpos[robot._qadr] = q - robot.faults.encoder_offsets
+    rot = np.zeros(9)
+    quat = np.zeros(4)
+    # world <- torso: yaw about z, then pitch about y, then roll about x
+    cy, sy, cp, sp, cr, sr = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch), math.cos(roll), math.sin(roll)
+    r = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]]) @ np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]]) \
+        @ np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    rot[:] = r.reshape(9)
+    mujoco.mju_mat2Quat(quat, rot)
+    d.qpos[3:7] = quat
+    d.qpos[0:3] = (x, y, 0.5)
+    d.qvel[:] = 0.0
+    mujoco.mj_kinematics(m, d)
+    # lower it until its lowest collision point is 2 cm above the floor
+    lowest = _lowest_point(m, d)
+    d.qpos[2] = 0.5 - lowest + 0.02
+    mujoco.mj_forward(m, d)
+    robot.imu_filter.reset(*ImuFilter.tilt_from_accel(r.T @ np.array([0.0, 0.0, 9.81])))
+    robot.command(q, np.full(len(JOINT_NAMES), 0.3))
+    return yaw
+
+
+def _lowest_point(m, d) -> float:
+    low = math.inf
+    for g in range(m.ngeom):
+        if m.geom_contype[g] == 0 or m.geom_bodyid[g] == 0:
+            continue
+        z = d.geom_xpos[g][2] - (m.geom_rbound[g] if m.geom_type[g] != mujoco.mjtGeom.mjGEOM_SPHERE else m.geom_size[g][0])
+        if m.body_rootid[m.geom_bodyid[g]] == m.body_rootid[robot_torso(m)]:
+            low = min(low, z)
+    return low
+
+
+def robot_torso(m) -> int:
+    return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "torso")
+
+
+def upright(robot: SimRobot) -> bool:
+    return (robot.torso_tilt() < math.radians(UPRIGHT_TILT_DEG)
+            and float(robot.true_pose_torso_to_world()[2, 3]) > UPRIGHT_HEIGHT)
+
+
+def run_trial(side: str, seed: int, realism: Realism | None = None, on_cycle=None) -> GetupTrial:
+    rng = np.random.default_rng([seed, 17])
+    robot = SimRobot(faults=Faults.from_seed(seed), seed=seed, realism=realism, ball=(3.0, 2.5))
+    yaw = lay_down(robot, side, rng)
+    robot.step(int(round(SETTLE_S / robot.dt)))
+    getup = GetUp(robot)
+    stand = posture("walkingStand")
+    n_max = int(round(TIMEOUT_S / robot.dt))
+    hold_n = int(round(HOLD_S / robot.dt))
+    up_at, held, t = None, 0, 0.0
+    for k in range(n_max + hold_n):
+        if not getup.cycle():
+            robot.command(stand.angles, stand.stiffness)
+        robot.step()
+        t = (k + 1) * robot.dt
+        if on_cycle is not None:
+            on_cycle(robot, getup)
+        if getup.player is not None and getup.player.done and upright(robot):
+            if up_at is None:
+                up_at = t
+            held += 1
+            if held >= hold_n:
+                break
+        else:
+            if up_at is not None and t > TIMEOUT_S:
+                break
+            up_at, held = None, 0
+            if t > TIMEOUT_S:
+                break
+    ok = up_at is not None and held >= hold_n
+    return GetupTrial(seed, ok, round(up_at, 3) if ok else None, round(math.degrees(yaw), 1),
+                      round(math.degrees(robot.torso_tilt()), 2), round(float(robot.true_pose_torso_to_world()[2, 3]), 4),
+                      getup.side)
+
+
+def run_getup(side: str, trials: int, seed: int = 1, realism: Realism | None = None, progress=None) -> GetupResult:
+    if side not in SIDES:
+        raise InputError(f"--from: expected one of {', '.join(SIDES)}, got {side!r}")
+    if not 1 <= int(trials) <= MAX_TRIALS:
+        raise InputError(f"--trials: expected 1..{MAX_TRIALS}, got {trials}")
+    runs = []
+    for k in range(int(trials)):
+        runs.append(run_trial(side, seed + k, realism))
+        if progress is not None:
+            progress(runs[-1])
+    times = [r.time_s for r in runs if r.success]
+    prof = (realism or current_realism()).profile
+    return GetupResult(side, len(runs), sum(r.success for r in runs),
+                       round(statistics.median(times), 3) if times else None, seed, prof, runs)
