@@ -35,6 +35,7 @@ nav:
       - Walking: walk.md
       - Path planning: plan.md
       - Behaviour and games: behavior.md
+      - Falls, get-up, multi-robot world: getup-world.md
       - GameController and team messages: net.md
       - OpenServo: servo.md
       - Scale out (workers, Ray): scale-out.md

@@ -40,13 +40,15 @@ def _stand_frames(after_squat: float = 0.8) -> list[KeyFrame]:
 def _front() -> list[KeyFrame]:
     s = stiffness(1.0, 1.0)
     return [
+        KeyFrame(0.3, pose((0, -30), (90, 75, -90, -5, 0, 0), (0, 0, 0, 0, 0, 0)), s, "free arms"),
         KeyFrame(0.3, pose((0, -30), (70, 70, -120, -5, 0, 0), (0, 0, -20, 50, -30, 0)), s, "arms to the side"),
         KeyFrame(0.3, pose((0, -30), (-15, 70, -120, -10, 0, 0), (-5, 0, -85, 121, -50, 0)), s, "knees in"),
         KeyFrame(0.35, pose((0, -30), (-15, 70, -120, -70, 0, 0), (0, 0, -58, 45, -68, 0)), s, "plank"),
         KeyFrame(0.3, pose((0, -30), (-40, -5, -90, -88, 0, 0), (-30, -18, -88, -5, -10, -20)), s, "push up"),
         KeyFrame(0.4, pose((0, -30), (0, 0, -120, -2, 0, 0), (-55, -20, -88, 100, -20, 5),
                         right_leg=(-55, -20, -88, 85, 8, 7)), s, "hands off"),
-        KeyFrame(0.4, pose((0, -30), (60, 20, 0, -10, 0, 0), (-50, 0, -70, 100, -15, -5)), s, "squat"),
+        KeyFrame(0.5, pose((0, -30), (100, 20, 0, -5, 0, 0), (-50, 0, -70, 100, -15, -5)), s, "squat, arms push",
+                 pitch_below=math.radians(35.0), max_hold=0.8),
         KeyFrame(0.4, pose((0, 0), (90, 30, 0, -2, 0, 0), (-40, 0, -60, 121, -41, 0)), s, "sit wide"),
         KeyFrame(0.5, pose((0, 0), (90, 7, 0, -2, 0, 0), (0, 0, -55, 121, -67, 0)), s, "squat closed"),
     ] + _stand_frames(0.6)

@@ -6,7 +6,9 @@ A `KeyFrame` is a full posture (26,) [rad], a stiffness vector (26,) in [0, 1] a
 robot's *measured* joint angles (so a motion can begin from whatever pose the robot is in), clips the key postures to the
 joint ranges
 and interpolates each joint with a smooth step (zero velocity at every key posture); the
-stiffness is interpolated linearly. `cycle()` commands one control cycle and returns True
+stiffness is interpolated linearly. A key frame may carry a gate (`pitch_below`,
+`max_hold`): its posture is held until the IMU pitch is below the gate, at most `max_hold`
+seconds longer (closed-loop timing, as the teams' keyframe engines wait for the body angle). `cycle()` commands one control cycle and returns True
 while the motion runs; the caller steps the robot (as for the walking engine).
 
 `pose(...)` builds a symmetric posture from left-side values in degrees (the right side is
@@ -60,6 +62,10 @@ class KeyFrame:
     angles: np.ndarray  # (26,) [rad]
     stiffness: np.ndarray  # (26,) in [0, 1]
     name: str = ""
+    # a gate: hold this key posture until the IMU pitch |angleY| is below `pitch_below` [rad]
+    # (the body has rocked far enough), at most `max_hold` seconds
+    pitch_below: float | None = None
+    max_hold: float = 0.0
 
 
 def total_duration(frames: list[KeyFrame]) -> float:
@@ -78,7 +84,8 @@ class KeyframePlayer:
         self.robot = robot
         lo, hi = load_description().limits()
         # key postures are written in round degrees: keep them inside this body's joint ranges
-        self.frames = [KeyFrame(f.duration, np.clip(f.angles, lo, hi), f.stiffness, f.name) for f in frames]
+        self.frames = [KeyFrame(f.duration, np.clip(f.angles, lo, hi), f.stiffness, f.name, f.pitch_below, f.max_hold)
+                       for f in frames]
         self.dt = float(robot.dt)
         q0 = np.asarray(robot.joint_angles(), dtype=float).copy() if start is None else np.asarray(start, float)
         self._from = q0
@@ -110,6 +117,9 @@ class KeyframePlayer:
         self.robot.command(q, s)
         f = self.frames[self.index]
         if self.t >= f.duration - 1e-9:
+            if f.pitch_below is not None and self.t < f.duration + f.max_hold - 1e-9 \
+                    and abs(float(self.robot.imu().angle_y)) > f.pitch_below:
+                return True  # gated: hold the key posture a little longer
             self._from, self._s_from = f.angles, f.stiffness
             self.index += 1
             self.t = 0.0

@@ -10,11 +10,17 @@ realistic``, the physical variation of `naokit.sim.realism` (turf friction and c
 gear friction, battery, sensor noise).
 
 A trial: the robot is dropped 2 cm above the floor in the lying pose and settles softly for
-1 s; then `GetUp` (the side from the IMU, as on the robot) plays its key frames; afterwards
-the robot holds walkingStand. Success: the torso is upright (tilt < `UPRIGHT_TILT_DEG`) with
-the torso origin above `UPRIGHT_HEIGHT` within `TIMEOUT_S` of the start, and stays so for
-`HOLD_S` seconds. `time_s` = from the start of the motion until it was upright (the start
-of the 2 s hold).
+1 s; then `GetUp` (the side from the IMU, as on the robot; a motion that ends with the robot
+still lying is tried again, 3 motions in all) plays its key frames; afterwards the robot holds
+walkingStand. Success: the torso is upright (tilt < `UPRIGHT_TILT_DEG`) with the torso origin
+above `UPRIGHT_HEIGHT` within `TIMEOUT_S` of the start, and stays so for `HOLD_S` seconds.
+`time_s` = from the start of the motion until it was upright (the start of the 2 s hold).
+The key frames were tuned on seeds 1 and 101-120; benchmarks use other seeds (201..).
+
+`fall_trial(direction, guarded, seed)`: a standing robot pushed over (25 N for 0.3 s, +-15 deg
+around the direction), with or without the `naokit.motion.fall.FallGuard`; reports whether
+the fall was counted, how long before the torso was down the guard acted, whether every joint
+was soft by then, and the head's peak contact force and speed at first contact.
 """
 
 from __future__ import annotations
@@ -184,3 +190,54 @@ def run_getup(side: str, trials: int, seed: int = 1, realism: Realism | None = N
     prof = (realism or current_realism()).profile
     return GetupResult(side, len(runs), sum(r.success for r in runs),
                        round(statistics.median(times), 3) if times else None, seed, prof, runs)
+
+
+@dataclass
+class FallTrial:
+    direction: str
+    guarded: bool
+    seed: int
+    falls_counted: int
+    detected_before_ground_s: float | None  # how long before the torso was down the guard acted
+    soft_before_ground: bool | None  # stiffness at IMPACT_STIFFNESS when the torso was down
+    head_peak_force_n: float  # largest head-floor contact force
+    head_speed_at_contact_m_s: float | None
+
+
+def fall_trial(direction: str, guarded: bool, seed: int, force_n: float = 25.0, realism: Realism | None = None) -> FallTrial:
+    """A standing robot pushed over (`force_n` for 0.3 s towards `direction`), with or without
+    the `FallGuard` safe fall; the head impact is read from MuJoCo's contact forces."""
+    from naokit.motion.fall import IMPACT_STIFFNESS, FallGuard
+
+    dirs = {"front": 0.0, "back": math.pi, "left": math.pi / 2, "right": -math.pi / 2}
+    if direction not in dirs:
+        raise InputError(f"direction: expected one of {', '.join(dirs)}, got {direction!r}")
+    r = SimRobot(faults=Faults.from_seed(seed), seed=seed, realism=realism, pose=(-2.0, 0.0, 0.0))
+    stand = posture("walkingStand")
+    r.command(stand.angles, stand.stiffness)
+    r.step(50)
+    a = dirs[direction] + math.radians(float(np.random.default_rng([seed, 5]).uniform(-15, 15)))
+    r.push((force_n * math.cos(a), force_n * math.sin(a), 0.0), 0.3)
+    guard = FallGuard(r)
+    m, d = r.model, r.data
+    head = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "head")
+    f6, vel = np.zeros(6), np.zeros(6)
+    peak, speed, ground, soft = 0.0, None, None, None
+    for _ in range(int(round(3.0 / r.dt))):
+        if guarded:
+            guard.cycle()
+        r.step()
+        if ground is None and r.true_pose_torso_to_world()[2, 3] < 0.12:
+            ground = r.time()
+            soft = bool(np.all(r._stiffness <= IMPACT_STIFFNESS + 1e-9))
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if head in (c.geom1, c.geom2):
+                mujoco.mj_contactForce(m, d, i, f6)
+                peak = max(peak, abs(float(f6[0])))
+                if speed is None:
+                    mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[head]), vel, 0)
+                    speed = float(np.linalg.norm(vel[3:]))
+    before = None if (guard.fell_at is None or ground is None) else round(ground - guard.fell_at, 3)
+    return FallTrial(direction, guarded, seed, guard.falls, before, soft if guarded else None, round(peak, 1),
+                     None if speed is None else round(speed, 3))

@@ -79,6 +79,7 @@ class WorldGameResult:
     kicks: int
     falls: int
     getups: int
+    engine_cpu_share: float  # the walking engines' share of this process's CPU time during the game
     robot_contact_s: float  # simulated time with at least two robots in physical contact
     colliding_pairs: int  # distinct pairs of robots that touched
     gc_packets_sent: int
@@ -107,6 +108,7 @@ class _Body:
         self.path: list[tuple[float, float]] = []
         self.goal: tuple[float, float, float] | None = None
         self.last_xy = robot.robot_pose_2d()[:2]
+        self.engine_cpu = 0.0  # compute time of replaced engines [s]
 
     @property
     def walking(self) -> bool:
@@ -130,6 +132,7 @@ class _Body:
             if not self.getup.cycle():
                 if r.torso_tilt() < math.radians(25.0) and r.torso_position()[2] > 0.27:
                     self.stats.getups += 1
+                    self.engine_cpu += float(sum(self.engine.compute_times))
                     self.engine = WalkingEngine(r)
                     self.restart = KeyframePlayer(r, [KeyFrame(0.4, self.engine.nominal, self.engine._stiffness, "stance")])
                     self.mode = "restart"
@@ -195,6 +198,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
     world.step(int(round(0.6 / world.dt)))
     for b in bodies:
         b.engine.start(transition_s=world.dt, settle_s=0.0)
+        b.engine.compute_times.clear()
     homes = [p for p in poses]
     lim, ctl = WalkLimits.from_walking_engine(), ControllerParams(dt=BEHAVIOUR_DT)
     addrs = [f"127.0.0.{10 + p}" for p in range(1, players + 1)]
@@ -291,7 +295,9 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
     res = WorldGameResult(
         players, opponents, len(bodies), round(sim, 3), fld.name, world.dt, round(sim / wall, 3), round(sim / cpu, 3),
         round(setup_s, 3), goals[0], goals[1], kicks,
-        sum(s.falls for s in stats), sum(s.getups for s in stats), round(contact_cycles * world.dt, 2), len(pairs_seen),
+        sum(s.falls for s in stats), sum(s.getups for s in stats),
+        round(sum(b.engine_cpu + float(sum(b.engine.compute_times)) for b in bodies) / cpu, 3),
+        round(contact_cycles * world.dt, 2), len(pairs_seen),
         gc_sent, [r.stats.accepted for r in rx], [c.sent for c in chans], states_seen, stats)
     res.summary = (f"{players} v {opponents} in one MuJoCo world ({fld.name}), {sim:.0f} s simulated: "
                    f"real-time factor {res.realtime_factor:.2f}x wall, {res.cpu_realtime_factor:.2f}x per CPU second; "
