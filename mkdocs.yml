@@ -28,6 +28,7 @@ nav:
   - Areas:
       - Optimisers: optimize.md
       - Simulator: simulator.md
+      - Realism (run-to-run variation): realism.md
       - Camera settings: camera-settings.md
       - Camera matrix: camera-matrix.md
       - Field models: field.md

@@ -1,151 +1,129 @@
 """Realism benchmark 'odometry': the report's Table 4.1 (heading error of the odometry after a
 1 m straight walk at 50/100/150/200 mm/s) on the simulator under `ideal` and `realistic`,
-side by side with the report's columns, and each realism source's share of the spread
-(the survey repeated with one source switched off at a time).
+side by side with the report's columns, and each realism source's share of the spread under
+`realistic` (the survey repeated with one source switched off at a time) with a 95 % paired
+bootstrap confidence interval.
 
 Every case walks the same robot (factory offsets of robot `--seed`) `--runs` times per speed;
-run k of every case uses the same run seed (drawn from `--seed`, as `naokit walk odometry`),
-so cases differ only in the realism. Share of a source = 1 - var(without it) / var(all on)
-(negative when switching it off does not shrink the spread beyond the sampling error: with
-n runs a std is known to about 1/sqrt(2(n-1)), 24 % at n = 10).
+run k uses run seed 1000 x seed + k in every case and at every speed, so cases differ only in
+the realism (paired runs). Share of a source = 1 - var(without it) / var(all on) (negative
+when switching it off does not shrink the spread beyond the sampling error). The last column
+says how many runs a +-10 percentage-point CI of the share would need (half-width ~ 1/sqrt(n)).
+A run in which the robot fell (in any case of that speed) is left out of the spreads.
 
-Resumable: finished (case, speed) cells are kept in `--state` (default
-out/bench/realism_odometry.state.json) and skipped on the next start; several processes with
-disjoint `--cases` may share one state file (each re-reads it before a cell and writes after).
-The one-source-off surveys run at `--share-speeds` only (default 100,200 mm/s).
+The walks are independent jobs on `naokit.executor` (`--workers N`); finished walks are kept
+in `--state` (a folder, one file per walk) and not walked again on the next start.
 
-    nice .venv/bin/python benchmarks/realism_odometry.py [--runs 8] [--seed 1] [--speeds 50,100,150,200] [--share-speeds 100,200]
-        [--cases ideal,realistic,off:sensors,...] [--json] [--state FILE]
+    nice .venv/bin/python benchmarks/realism_odometry.py [--runs 24] [--seed 1] [--speeds 50,100,150,200]
+        [--ideal-runs 8] [--share-speeds 100] [--workers 3] [--state out/bench/realism_odometry] [--json]
 """
 
 from __future__ import annotations
 
-import argparse
-import json
-import math
-import sys
-from pathlib import Path
-
-from naokit.fileio import atomic_write_json
-from naokit.sim.realism import SOURCES, Realism, use
-from naokit.walk.evaluation import odometry_survey
+from naokit import cli_common as cc
+from naokit.benchmark import run_script
+from naokit.errors import InputError
+from naokit.executor import Job, ResultStore, add_executor_options, executor_from_args, run_jobs
+from naokit.sim.realism import SOURCES
+from naokit.sim.realism_bench import (
+    bootstrap_std,
+    runs_for_halfwidth,
+    tables_text,
+    variance_shares,
+    walk_job,
+)
 
 REPORT = {50.0: (0.485, 0.40), 100.0: (0.045, 0.57), 150.0: (0.523, 0.40), 200.0: (0.702, 0.21)}  # Table 4.1 [rad]
-CASES = ["ideal", "realistic"] + [f"off:{s}" for s in SOURCES]
+OFF_CASES = [f"off:{s}" for s in SOURCES]
 
 
-def realism_of(case: str) -> Realism:
-    if case == "ideal":
-        return Realism.ideal()
-    if case == "realistic":
-        return Realism.realistic()
-    if case.startswith("off:"):
-        return Realism.realistic(off=(case[4:],))
-    raise SystemExit(f"unknown case {case!r}; expected one of {', '.join(CASES)}")
+def options(ap) -> None:
+    ap.add_argument("--runs", type=cc.positive_int(100000), default=24, help="walks per case and speed (>= 2)")
+    ap.add_argument("--ideal-runs", type=cc.positive_int(100000), default=8,
+                    help="walks per speed under ideal (>= 2; its spread is the floor, known to be small)")
+    speeds = cc.float_list(1.0, 1000.0, "mm/s")
+    ap.add_argument("--speeds", type=speeds, default=[50.0, 100.0, 150.0, 200.0], help="speeds of Table 4.1 [mm/s]")
+    ap.add_argument("--share-speeds", type=speeds, default=[100.0], help="speeds of the one-source-off surveys [mm/s] "
+                    f"(default 100: the report's largest spread; each speed costs {len(OFF_CASES)} cases)")
+    ap.add_argument("--sources", type=cc.choice_list(*SOURCES), default=list(SOURCES), help="sources to switch off one at a time")
+    ap.add_argument("--bootstrap", type=cc.positive_int(10**6), default=4000, help="bootstrap resamples")
+    ap.add_argument("--state", type=cc.output_dir, default="out/bench/realism_odometry",
+                    help="folder of finished walks, per robot seed (resume)")
+    add_executor_options(ap)
 
 
 def _r(x, nd=3):
     return None if x is None else round(float(x), nd)
 
 
-def run(runs: int, seed: int, speeds: list[float], cases: list[str], state_path: Path, log=print,
-        share_speeds: list[float] | None = None) -> dict:
-    share_speeds = speeds if share_speeds is None else share_speeds
-    state = json.loads(state_path.read_text()) if state_path.exists() else {}
-    key = f"runs={runs},seed={seed}"
-    cells = state.setdefault(key, {})
-    for case in cases:
-        for v in (share_speeds if case.startswith("off:") else speeds):
-            cell = f"{case}@{v:g}"
-            if cell in cells:
-                continue
-            state = json.loads(state_path.read_text()) if state_path.exists() else {}  # other workers' cells
-            cells = state.setdefault(key, {})
-            if cell in cells:
-                continue
-            with use(realism_of(case)):
-                row = odometry_survey([v], runs, 1000.0, "factory", None, seed)[0]
-            state = json.loads(state_path.read_text()) if state_path.exists() else {}  # re-read: keep theirs
-            cells = state.setdefault(key, {})
-            cells[cell] = {"heading_error_rad": row.heading_error_rad, "falls": row.falls}
-            atomic_write_json(state_path, state)
-            h = row.heading_error_rad
-            log(f"{cell}: mean {h['mean']}, std {h['std']}, falls {row.falls}")
-    state = json.loads(state_path.read_text()) if state_path.exists() else {}
-    cells = state.get(key, {})
-    table41, shares = [], []
+def run(a, progress) -> dict:
+    if a.runs < 2 or a.ideal_runs < 2:
+        raise InputError("--runs and --ideal-runs must be at least 2 (a spread needs two runs)")
+    speeds, share_speeds, sources = a.speeds, a.share_speeds, a.sources
+    cells = [("ideal", v) for v in speeds] + [("realistic", v) for v in sorted(set(speeds) | set(share_speeds))]
+    cells += [(f"off:{s}", v) for v in share_speeds for s in sources]
+    def n_runs(case):
+        return a.ideal_runs if case == "ideal" else a.runs
+
+    jobs = [Job(f"{case}@{v:g}#{k}", walk_job, (case, v, a.seed, 1000 * a.seed + k), seed=1000 * a.seed + k)
+            for case, v in cells for k in range(n_runs(case))]
+    store = ResultStore(a.state / f"seed{a.seed}")  # one walk per file, keyed case@speed#run
+    sweep = run_jobs(jobs, executor_from_args(a, len(jobs)), store, progress=True)
+    if sweep.failures:
+        f = sweep.failures[0]
+        raise InputError(f"{len(sweep.failures)} walks failed, first {f['key']}: {f['error']}")
+    res = {j.key: r for j, r in zip(jobs, sweep.results, strict=True)}
+
+    def walks(case, v):
+        return [res[f"{case}@{v:g}#{k}"] for k in range(n_runs(case))]
+
+    table41 = []
     for v in speeds:
         rep = REPORT.get(v, (None, None))
-        c = {case: cells.get(f"{case}@{v:g}") for case in cases}
+        row = [v, rep[0], rep[1]]
+        falls = 0
+        for case in ("ideal", "realistic"):
+            w = walks(case, v)
+            falls += sum(x["fell"] for x in w)
+            h = [x["heading_error_rad"] for x in w if not x["fell"]]
+            s, lo, hi = bootstrap_std(h, a.bootstrap, a.seed) if len(h) > 1 else (None, None, None)
+            row += [_r(sum(h) / len(h)) if h else None, _r(s), f"{lo:.3f}-{hi:.3f}" if s is not None else "-"]
+        row += [_r(rep[1] / row[7], 1) if rep[1] and row[7] else None, falls]
+        table41.append(row)
 
-        def stat(case, k, c=c):
-            return None if c.get(case) is None else c[case]["heading_error_rad"][k]
-
-        table41.append([v, rep[0], rep[1], _r(stat("ideal", "mean")), _r(stat("ideal", "std")),
-                        _r(stat("realistic", "mean")), _r(stat("realistic", "std")),
-                        sum(c[k]["falls"] for k in ("ideal", "realistic") if c.get(k))])
-        s_all = stat("realistic", "std")
-        row = [v, _r(s_all)]
-        for src in SOURCES:
-            s_off = stat(f"off:{src}", "std")
-            share = None if s_off is None or not s_all else 100.0 * (1.0 - (s_off / s_all) ** 2)
-            row += [_r(s_off), _r(share, 1)]
-        if v in share_speeds:
-            shares.append(row)
-    share_cols = ["speed [mm/s]", "realistic std [rad]"]
-    for src in SOURCES:
-        share_cols += [f"std without {src} [rad]", f"{src} share [%]"]
-    n = runs
+    shares = []
+    for v in share_speeds:
+        cases = ["realistic"] + [f"off:{s}" for s in sources]
+        ok = [k for k in range(a.runs) if not any(walks(c, v)[k]["fell"] for c in cases)]
+        base = [walks("realistic", v)[k]["heading_error_rad"] for k in ok]
+        sh = variance_shares(base, {s: [walks(f"off:{s}", v)[k]["heading_error_rad"] for k in ok] for s in sources},
+                             a.bootstrap, a.seed)
+        for s in sources:
+            d = sh[s]
+            hw = 0.5 * (d["ci_high"] - d["ci_low"])
+            shares.append([v, s, len(ok), _r(bootstrap_std(base, a.bootstrap, a.seed)[0]), _r(d["std_without"]),
+                           _r(d["share_pct"], 1), f"{d['ci_low']:.0f} to {d['ci_high']:.0f}",
+                           runs_for_halfwidth(len(ok), hw, 10.0)])
     return {
         "name": "realism_odometry",
-        "command": f"nice .venv/bin/python benchmarks/realism_odometry.py --runs {runs} --seed {seed} "
-                   f"--speeds {','.join(f'{v:g}' for v in speeds)} "
-                   f"--share-speeds {','.join(f'{v:g}' for v in share_speeds)}",
-        "seeds": {"robot": seed, "runs": f"{runs} run seeds drawn from numpy default_rng({seed}) per speed"},
-        "scene_set": "1 m straight walks from (-3.2, 0) m towards the centre, factory offsets of robot --seed",
-        "runs": runs,
-        "std_relative_standard_error": _r(1.0 / math.sqrt(2 * (n - 1)), 3) if n > 1 else None,
+        "seeds": {"robot": a.seed, "runs": f"run seeds 1000*{a.seed}+0..{a.runs - 1} (same in every case and speed)"},
+        "scene_set": "report 4.1: 1 m straight walks from (-3.2, 0) m towards the centre, factory offsets of robot --seed",
+        "runs": a.runs, "ideal_runs": a.ideal_runs, "bootstrap": a.bootstrap, "sources": sources, "sweep": sweep.to_json(),
         "tables": [
-            {"name": "table41", "title": "Heading error of the odometry after 1 m [rad]: report Table 4.1 vs simulator",
-             "columns": ["speed [mm/s]", "report mean", "report std", "ideal mean", "ideal std",
-                         "realistic mean", "realistic std", "falls"],
+            {"name": "table41", "title": f"Heading error of the odometry after 1 m [rad]: report Table 4.1 vs simulator "
+                                         f"({a.ideal_runs} ideal / {a.runs} realistic runs per speed, robot seed {a.seed}; "
+                                         "95 % bootstrap CI of the std)",
+             "columns": ["speed [mm/s]", "report mean", "report std", "ideal mean", "ideal std", "ideal std CI",
+                         "realistic mean", "realistic std", "realistic std CI", "report std / realistic std", "falls"],
              "rows": table41},
-            {"name": "shares", "title": "Spread of the heading error under realistic, one source off at a time",
-             "columns": share_cols, "rows": shares},
+            {"name": "shares", "title": "Share of each source in the variance of the heading error under realistic "
+                                        "(that source off, paired runs; 95 % bootstrap CI)",
+             "columns": ["speed [mm/s]", "source off", "runs", "realistic std [rad]", "std without [rad]",
+                         "share [%]", "share 95 % CI [%]", "runs for a +-10 pp CI"],
+             "rows": shares},
         ],
     }
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--runs", type=int, default=8)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--speeds", default="50,100,150,200")
-    ap.add_argument("--share-speeds", default="100,200",
-                    help="speeds of the one-source-off surveys (default 100,200: the CPU budget of one run)")
-    ap.add_argument("--cases", default=",".join(CASES))
-    ap.add_argument("--state", default="out/bench/realism_odometry.state.json")
-    ap.add_argument("--json", action="store_true")
-    a = ap.parse_args()
-    if a.runs < 2:
-        raise SystemExit("--runs must be at least 2 (a spread needs two runs)")
-    speeds = [float(v) for v in a.speeds.split(",") if v.strip()]
-    cases = [c.strip() for c in a.cases.split(",") if c.strip()]
-    for c in cases:
-        realism_of(c)
-    share = [float(v) for v in a.share_speeds.split(",") if v.strip()]
-    res = run(a.runs, a.seed, speeds, cases, Path(a.state), log=lambda m: print(m, file=sys.stderr, flush=True),
-              share_speeds=share)
-    if a.json:
-        print(json.dumps(res, indent=2))
-    else:
-        for t in res["tables"]:
-            print(t["title"])
-            print(" | ".join(t["columns"]))
-            for r in t["rows"]:
-                print(" | ".join("-" if x is None else f"{x:g}" if isinstance(x, float) else str(x) for x in r))
-    return 0
-
-
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run_script(__doc__, options, run, tables_text))

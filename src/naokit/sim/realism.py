@@ -44,7 +44,12 @@ SOURCES: dict[str, str] = {
     "battery": "motor torque and servo gain scaled with the battery voltage (state of charge, sag under load)",
     "floor": "artificial turf: friction and compliance varying over the field and between runs",
     "placement": "small differences in where a foot lands (servo setpoint jitter while walking)",
+    "temperature": "per-run motor temperatures: winding resistance and magnet strength, so servo stiffness, follow them",
+    "stance": "the robot set down a little differently each run (initial leg posture)",
+    "soles": "left and right sole friction differ per run (wear, dust on the rubber)",
+    "nap": "turf pile direction: friction of a sliding sole depends on its direction against the nap",
 }
+PHYSICAL = tuple(s for s in SOURCES if s != "sensors")
 
 
 @dataclass(frozen=True)
@@ -131,16 +136,34 @@ def current() -> Realism:
     return parse(env, [off] if off else None, scale)
 
 
+ENV_VARS = ("NAOKIT_REALISM", "NAOKIT_REALISM_OFF", "NAOKIT_NOISE_SCALE")
+
+
+def environment(realism: Realism) -> dict[str, str]:
+    """The environment variables that make a child process follow `realism` (see `current`)."""
+    return {"NAOKIT_REALISM": realism.profile, "NAOKIT_REALISM_OFF": ",".join(realism.off),
+            "NAOKIT_NOISE_SCALE": repr(realism.noise_scale)}
+
+
 @contextlib.contextmanager
 def use(realism: Realism):
-    """Make `realism` the default of every `SimRobot` created inside the block."""
+    """Make `realism` the default of every `SimRobot` created inside the block - in this process
+    and in the processes started inside it (executor workers, subprocesses), which inherit it
+    through the environment (`environment`); both are restored when the block ends."""
     if not isinstance(realism, Realism):
         raise TypeError("use() expects a Realism")
     token = _CURRENT.set(realism)
+    saved = {k: os.environ.get(k) for k in ENV_VARS}
+    os.environ.update(environment(realism))
     try:
         yield realism
     finally:
         _CURRENT.reset(token)
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def parse(profile: str = "ideal", off=None, noise_scale: float = 1.0) -> Realism:
@@ -157,7 +180,7 @@ def add_arguments(parser, default: str = "ideal") -> None:
     """Add --realism / --realism-off / --noise-scale to an argparse (sub)parser."""
     parser.add_argument("--realism", default=default, metavar="PROFILE",
                         help=f"simulated robot's realism: {' or '.join(PROFILES)} (default: {default}; "
-                             "realistic adds the modelled run-to-run variation, see docs/simulator.md)")
+                             "realistic adds the modelled run-to-run variation, see docs/realism.md)")
     parser.add_argument("--realism-off", nargs="+", default=None, metavar="SOURCE",
                         help=f"switch realism sources off: {', '.join(SOURCES)}")
     parser.add_argument("--noise-scale", type=cc.nonneg_float(hi=100), default=1.0, metavar="X",

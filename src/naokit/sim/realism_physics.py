@@ -28,8 +28,8 @@ friction - gear friction varying with temperature
     (1 - 0.008 / K * (T - 25 degC)), clipped to [0.5, 1.5] tau_f0, with T the simulated motor
     temperature (`ThermalModel`). tau_f0 = the no-load current times the torque constant and
     gear ratio (`SensorParams.i_friction * k_t * gear`, 0.05 N m at a leg joint); k_run ~
-    U(0.7, 1.3) per joint and run; the motors start each run at U(25, 55) degC (a robot fresh
-    from the box or after a half). ASSUMPTIONS: the gear grease gets thinner as it warms (~30 %
+    U(0.7, 1.3) per joint and run; the motor temperatures are the per-run thermal state (see
+    `temperature`). ASSUMPTIONS: the gear grease gets thinner as it warms (~30 %
     less friction from 25 to 65 degC, a typical figure for greased spur gearheads); the
     unit-to-unit spread of gearhead efficiency is taken as +-30 %.
 battery - torque sag with battery voltage
@@ -60,6 +60,31 @@ placement - small differences in foot placement
     engine put it. ASSUMPTION: the magnitude (a foot lands within ~1-2 mm and ~0.2 deg of its
     planned pose) is of the order of the encoder resolution (0.09 deg) times the leg length
     and of a turf blade's deflection; no published figure.
+temperature - per-run motor temperatures and what they do to the servo
+    Thermal state: every motor starts a run at its own U(25, 55) degC (a robot fresh from the
+    box or after a half; `ThermalModel` then heats it with the current), drawn whenever
+    `friction` or `temperature` is on (stream [seed, 40]). Effect (`temperature`): the motor
+    board drives a PWM voltage, so torque per unit of position error goes as k_t / R: the
+    copper winding's resistance rises 0.393 %/K (the temperature coefficient of copper), the
+    magnets' flux falls 0.12 %/K (reversible remanence coefficient of sintered NdFeB), so kp,
+    kv and the torque limit scale with (1 - 0.0012 dT) / (1 + 0.00393 dT), dT = T - 30 degC
+    (the ideal model's motor temperature) - 14 % softer at 55 degC. ASSUMPTIONS: NdFeB magnets
+    (the NAO's motor data sheets are not published), no temperature compensation in the boards.
+stance - the robot is set down a little differently every run
+    At every `place()` the leg joints start N(0, 0.5 deg) (HipRoll, HipPitch, KneePitch,
+    AnklePitch, AnkleRoll) and N(0, 0.3 deg) (HipYawPitch) from the posture; the servos then
+    pull them to the commanded posture while friction holds the feet, so each run starts from
+    a slightly different stance (foot yaw, width, torso lean). ASSUMPTION: a robot put down
+    by hand or settling from a stand-up; no published figure (0.5 deg ~ 2 mm at the foot).
+soles - left and right sole friction differ per run
+    Each sole's friction is multiplied per run by U(0.9, 1.1) (worn or new rubber, dust),
+    independently for the two feet, so one foot slips a little more than the other.
+    ASSUMPTION: no published NAO sole friction figure; +-10 % spans clean vs dusty rubber.
+nap - turf pile direction
+    Artificial turf pile leans (the nap); a sole sliding against it meets more friction than
+    one sliding with it. Per run a nap direction phi ~ U(0, 2 pi) over the field; a sole whose
+    horizontal speed exceeds 5 mm/s gets friction x (1 + 0.1 cos(direction of motion - phi)),
+    a resting sole x 1. ASSUMPTION: +-10 % with/against the nap; no published robot-sole figure.
 sensors - see `naokit.sim.sensors` (`SensorParams.realistic`, figures and sources).
 """
 
@@ -72,7 +97,7 @@ import mujoco
 import numpy as np
 
 from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
-from naokit.sim.realism import Realism
+from naokit.sim.realism import PHYSICAL, Realism
 from naokit.sim.sensors import SensorParams
 
 N = len(JOINT_NAMES)
@@ -96,6 +121,13 @@ FLOOR_TC_SPATIAL = 0.15
 LIFTOFF_M = 0.004
 PLACEMENT_SIGMA_DEG = {"HipRoll": 0.2, "HipPitch": 0.2, "AnklePitch": 0.2, "AnkleRoll": 0.2}
 PLACEMENT_YAW_SIGMA_DEG = 0.1
+ALPHA_COPPER = 0.00393  # [1/K] winding resistance
+ALPHA_MAGNET = -0.0012  # [1/K] NdFeB remanence (ASSUMED magnet type)
+STANCE_SIGMA_DEG = {"HipRoll": 0.5, "HipPitch": 0.5, "KneePitch": 0.5, "AnklePitch": 0.5, "AnkleRoll": 0.5}
+STANCE_YAW_SIGMA_DEG = 0.3
+SOLE_FRICTION = (0.9, 1.1)
+NAP_AMPLITUDE = 0.1
+NAP_MIN_SPEED = 0.005  # [m/s]
 
 
 def configure(config, realism: Realism):
@@ -124,9 +156,15 @@ class SmoothField:
 def make_variation(robot):
     """The `Variation` of a robot, or None when no physical source is on."""
     r = robot.realism
-    if not any(r.enabled(s) for s in ("backlash", "friction", "battery", "floor", "placement")):
+    if not any(r.enabled(s) for s in PHYSICAL):
         return None
     return Variation(robot)
+
+
+def temperature_gain(t_c: np.ndarray, t_ref: float) -> np.ndarray:
+    """Servo torque per PWM duty at motor temperature `t_c` relative to `t_ref`: k_t(T) / R(T)."""
+    dt = np.asarray(t_c, dtype=float) - t_ref
+    return (1.0 + ALPHA_MAGNET * dt) / (1.0 + ALPHA_COPPER * dt)
 
 
 class Variation:
@@ -134,10 +172,17 @@ class Variation:
 
     def __init__(self, robot) -> None:
         r = robot.realism
-        self.on = {s: r.enabled(s) for s in ("backlash", "friction", "battery", "floor", "placement")}
+        self.on = {s: r.enabled(s) for s in PHYSICAL}
         m = robot.model
         seed = robot.seed
         rngs = {s: np.random.default_rng([seed, 20 + k]) for k, s in enumerate(self.on)}
+        if self.on["friction"] or self.on["temperature"]:  # the per-run thermal state
+            robot.thermal.temperature[:] = np.random.default_rng([seed, 40]).uniform(*MOTOR_START_C, N)
+        self.rng_stance = rngs["stance"]
+        self.t_ref = robot.config.sensors.initial_c
+        self.batt_scale = 1.0
+        self.temp_scale = np.ones(N)
+        self._force0 = m.actuator_forcerange.copy()
         self.rng_place = rngs["placement"]
         self.shift = np.zeros(N)
         # backlash
@@ -155,7 +200,6 @@ class Variation:
             sp = robot.config.sensors
             nominal = sp.i_friction * robot._k_t * robot._gears
             self.f0 = nominal * rng.uniform(*FRICTION_RUN, N)
-            robot.thermal.temperature[:] = rng.uniform(*MOTOR_START_C, N)
             self._apply_friction(robot)
         # battery
         self.soc = None
@@ -164,23 +208,32 @@ class Variation:
             self.soc = float(rngs["battery"].uniform(*SOC_RANGE))
             self.v_open = CELLS * (3.55 + 0.65 * self.soc)
             self.voltage = self.v_open
-            self._force0 = m.actuator_forcerange.copy()
-            self._apply_battery(robot, self.v_open - R_INT * BASE_LOAD_A)
-        # floor
-        self.floor = None
+            self.batt_scale = (self.v_open - R_INT * BASE_LOAD_A) / V_REF
+        if self.on["battery"] or self.on["temperature"]:
+            self._apply_servo(robot)
+        # floor, soles, nap: the sole's friction/solref decide its floor contacts
+        self.floor = self.on["floor"] or self.on["soles"] or self.on["nap"]
+        self.sole_geoms, self.mu0, self.tc0 = {}, {}, {}
+        if self.floor:
+            for side, g in (("L", "left_sole"), ("R", "right_sole")):
+                gid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g)
+                if gid >= 0:
+                    self.sole_geoms[side] = gid
+                    self.mu0[side], self.tc0[side] = float(m.geom_friction[gid, 0]), float(m.geom_solref[gid, 0])
+                    m.geom_priority[gid] = 1
         if self.on["floor"]:
             rng = rngs["floor"]
             self.mu_run = float(rng.uniform(*FLOOR_MU))
             self.tc_run = float(rng.uniform(*FLOOR_TIMECONST))
             self.mu_field = SmoothField(rng)
             self.tc_field = SmoothField(rng)
-            self.sole_geoms = {}
-            for side, g in (("L", "left_sole"), ("R", "right_sole")):
-                gid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g)
-                if gid >= 0:
-                    self.sole_geoms[side] = gid
-                    m.geom_priority[gid] = 1  # the sole's friction/solref decide its floor contacts
-            self.floor = True
+        self.sole_k = {"L": 1.0, "R": 1.0}
+        if self.on["soles"]:
+            k = rngs["soles"].uniform(*SOLE_FRICTION, 2)
+            self.sole_k = {"L": float(k[0]), "R": float(k[1])}
+        self.nap_dir = float(rngs["nap"].uniform(0.0, 2 * math.pi)) if self.on["nap"] else None
+        self._vel = np.zeros(6)
+        if self.floor:
             self._apply_floor(robot)
         # placement
         self.swing = {"L": False, "R": False}
@@ -209,7 +262,10 @@ class Variation:
             cur = robot._current_clean
             motors = float(np.sum(robot.config.sensors.resistance * cur**2)) if cur is not None else 0.0
             load = BASE_LOAD_A + motors / max(self.voltage, 1.0)
-            self._apply_battery(robot, self.v_open - R_INT * load)
+            self.voltage = self.v_open - R_INT * load
+            self.batt_scale = self.voltage / V_REF
+        if self.on["battery"] or self.on["temperature"]:
+            self._apply_servo(robot)
         if self.floor:
             self._apply_floor(robot)
 
@@ -220,18 +276,40 @@ class Variation:
         f = self.f0 * k
         robot.model.dof_frictionloss[robot._dadr] = f
 
-    def _apply_battery(self, robot, voltage: float) -> None:
-        self.voltage = voltage
-        s = voltage / V_REF
+    def _apply_servo(self, robot) -> None:
+        """kp, kv and torque limit x (battery voltage / V_REF) x (k_t / R at the motor temperature)."""
+        s = self.batt_scale
+        if self.on["temperature"]:
+            self.temp_scale = temperature_gain(robot.thermal.temperature, self.t_ref)
+            s = s * self.temp_scale[robot._act_joint]
         robot._set_servo_scale(s)
-        robot.model.actuator_forcerange[:] = self._force0 * s
+        robot.model.actuator_forcerange[:] = self._force0 * np.reshape(s, (-1, 1))
+
+    def stance(self, q: np.ndarray) -> np.ndarray:
+        """The initial joint angles of a placement, set down a little off `q` (source `stance`)."""
+        if not self.on["stance"]:
+            return q
+        q = q.copy()
+        for pre in ("L", "R"):
+            for j, sig in STANCE_SIGMA_DEG.items():
+                q[JOINT_INDEX[pre + j]] += math.radians(self.rng_stance.normal(0.0, sig))
+        q[JOINT_INDEX["LHipYawPitch"]] += math.radians(self.rng_stance.normal(0.0, STANCE_YAW_SIGMA_DEG))
+        return q
 
     def _apply_floor(self, robot) -> None:
         m, d = robot.model, robot.data
-        for gid in self.sole_geoms.values():
+        for side, gid in self.sole_geoms.items():
             x, y = d.geom_xpos[gid][:2]
-            mu = self.mu_run * (1.0 + FLOOR_MU_SPATIAL * self.mu_field(x, y))
-            tc = self.tc_run * (1.0 + FLOOR_TC_SPATIAL * self.tc_field(x, y))
+            mu, tc = self.mu0[side], self.tc0[side]
+            if self.on["floor"]:
+                mu = self.mu_run * (1.0 + FLOOR_MU_SPATIAL * self.mu_field(x, y))
+                tc = self.tc_run * (1.0 + FLOOR_TC_SPATIAL * self.tc_field(x, y))
+            mu *= self.sole_k[side]
+            if self.nap_dir is not None:
+                mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_GEOM, gid, self._vel, 0)
+                vx, vy = self._vel[3], self._vel[4]
+                if math.hypot(vx, vy) > NAP_MIN_SPEED:
+                    mu *= 1.0 + NAP_AMPLITUDE * math.cos(math.atan2(vy, vx) - self.nap_dir)
             m.geom_friction[gid, 0] = max(0.05, mu)
             m.geom_solref[gid, 0] = max(2.5 * m.opt.timestep, tc)
 
@@ -254,7 +332,11 @@ class Variation:
             out["play_deg_leg_mean"] = round(float(np.degrees(self.play[LEG]).mean()), 3)
         if self.on["battery"]:
             out["state_of_charge"] = round(self.soc, 3)
-        if self.floor:
+        if self.on["floor"]:
             out["floor_mu"] = round(self.mu_run, 3)
             out["floor_timeconst_s"] = round(self.tc_run, 4)
+        if self.on["soles"]:
+            out["sole_friction_factor"] = {k: round(v, 3) for k, v in self.sole_k.items()}
+        if self.nap_dir is not None:
+            out["nap_direction_deg"] = round(math.degrees(self.nap_dir), 1)
         return out

@@ -268,7 +268,10 @@ class SimRobot:
         p = get_posture(posture)
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
-        q_true = np.clip(p.angles - self.faults.encoder_offsets, self._lo, self._hi)
+        q_true = p.angles - self.faults.encoder_offsets
+        if self.variation is not None and not self._template:  # realism: set down a little off
+            q_true = self.variation.stance(q_true)
+        q_true = np.clip(q_true, self._lo, self._hi)
         q_true[JOINT_INDEX["RHipYawPitch"]] = q_true[JOINT_INDEX["LHipYawPitch"]]
         if self._template:
             for n in JOINT_NAMES:

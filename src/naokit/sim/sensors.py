@@ -35,7 +35,7 @@ Figures (`SensorParams()` = today's model, kept bit for bit as the `ideal` profi
 | --- | --- | --- | --- |
 | joint encoder | 12 bit, sigma 0.02 deg, play 0.1 deg | 12 bit (0.088 deg), sigma 0.044 deg (half a code), play 0.1 deg | the NAO measures joint angles with magnetic rotary encoders on the joint (Gouaillier et al., "Mechatronic design of NAO humanoid", ICRA 2009; B-Human wiki "Joint Analysis": the position sensors see most of the gear play), 12 bit = 4096 codes per turn as this module always modelled (the stored copies of the papers did not show the bit count: ASSUMED from the NAO documentation). ASSUMPTION: the reading toggles between neighbouring codes, sigma = 0.5 LSB |
 | motor current | sigma 5 mA, not quantised | sigma 10 mA, quantised to 10 mA | LoLA reports `Current` per joint as float amperes (nao_lola_sensor_msgs JointCurrents, "Electrical current, reported from the current sensors in each motor joint", A). ASSUMPTION: no team publishes the ADC step; 10 mA step and one-step noise |
-| gyroscope | sigma 0.005 rad/s, bias 0 | sigma 4.9e-4 rad/s (4 mdps/sqrt(Hz) over 50 Hz), quantised to 17.5 mdps, per-run bias sigma 1 deg/s per axis | NAO V6 inertial unit: 3-axis gyro ~500 deg/s (doc.aldebaran.com/2-8/family/nao_technical/inertial_naov6.html); part not named, figures of an ST LSM6DSL-class MEMS IMU at +-500 dps (data sheet: 4 mdps/sqrt(Hz), 17.50 mdps/LSB, zero-rate level +-3 dps typ.; bias sigma = typ./3) |
+| gyroscope | sigma 0.005 rad/s, bias 0 | sigma 4.9e-4 rad/s (4 mdps/sqrt(Hz) over 50 Hz), quantised to 17.5 mdps, per-run bias sigma 1 deg/s per axis, bias drift within a run (random walk 0.01 dps/sqrt(s)) | NAO V6 inertial unit: 3-axis gyro ~500 deg/s (doc.aldebaran.com/2-8/family/nao_technical/inertial_naov6.html); part not named, figures of an ST LSM6DSL-class MEMS IMU at +-500 dps (data sheet: 4 mdps/sqrt(Hz), 17.50 mdps/LSB, zero-rate level +-3 dps typ.; bias sigma = typ./3; drift: zero-rate change +-0.05 dps/degC typ. over an ASSUMED 5 K warm-up of the torso board in 10 min) |
 | accelerometer | sigma 0.05 m/s^2 | sigma 0.0055 m/s^2 (80 ug/sqrt(Hz) over 50 Hz), quantised to 0.061 mg, per-run bias sigma 13 mg | NAO V6: 3-axis accelerometer ~2 g (same page); LSM6DSL-class at +-2 g (80 ug/sqrt(Hz), 0.061 mg/LSB, zero-g level +-40 mg typ.; bias sigma = typ./3) |
 | FSR | sigma 0.05 N | sigma 0.05 N + 2 % of the reading, per-sensor gain error sigma 6 %, quantised to 25 N / 4096 | Interlink FSR 400-series integration guide: part-to-part force repeatability +-6 %, single-part +-2 %. ASSUMPTION: 12-bit conversion over 0-25 N |
 
@@ -66,6 +66,12 @@ ACCEL_NOISE_DENSITY_G = 80e-6  # [g/sqrt(Hz)]
 ACCEL_LSB_G = 0.061e-3
 ACCEL_ZERO_G = 0.040
 IMU_BANDWIDTH_HZ = 50.0  # one 10 ms cycle averaged (Nyquist of 100 Hz)
+IMU_CYCLE_S = 0.01  # one reading per control cycle
+# gyro bias drift within a run: the zero-rate level moves +-0.05 dps/degC (typ., zero-rate level
+# change vs. temperature of LSM6DSL-class IMUs) while the torso board warms; ASSUMPTION: 5 K in
+# the first 10 min of play, modelled as a random walk of that size (0.05 * 5 / sqrt(600) dps/sqrt(s))
+GYRO_TEMP_COEFF_DPS_PER_K = 0.05
+GYRO_DRIFT_DPS_PER_SQRT_S = GYRO_TEMP_COEFF_DPS_PER_K * 5.0 / math.sqrt(600.0)
 FSR_RANGE_N = 25.0  # ASSUMPTION: 12-bit conversion over 0..25 N
 
 
@@ -93,6 +99,7 @@ class SensorParams:
     current_quantum: float = 0.0  # [A]
     gyro_quantum: float = 0.0  # [rad/s]
     gyro_bias_sigma: float = 0.0  # per run and axis [rad/s], added to `gyro_bias`
+    gyro_drift: float = 0.0  # random walk of the gyro bias within a run [rad/s/sqrt(s)]
     accel_quantum: float = 0.0  # [m/s^2]
     accel_bias_sigma: float = 0.0  # per run and axis [m/s^2]
     fsr_quantum: float = 0.0  # [N]
@@ -107,6 +114,7 @@ class SensorParams:
             current_noise=0.010, current_quantum=0.010,
             gyro_noise=math.radians(GYRO_NOISE_DENSITY_DPS * math.sqrt(IMU_BANDWIDTH_HZ)),
             gyro_quantum=math.radians(GYRO_LSB_DPS), gyro_bias_sigma=math.radians(GYRO_ZERO_RATE_DPS / 3.0),
+            gyro_drift=math.radians(GYRO_DRIFT_DPS_PER_SQRT_S),
             accel_noise=ACCEL_NOISE_DENSITY_G * math.sqrt(IMU_BANDWIDTH_HZ) * STANDARD_G,
             accel_quantum=ACCEL_LSB_G * STANDARD_G, accel_bias_sigma=ACCEL_ZERO_G / 3.0 * STANDARD_G,
             fsr_noise=0.05, fsr_noise_rel=0.02, fsr_gain_sigma=0.06, fsr_quantum=FSR_RANGE_N / 4096.0)
@@ -115,7 +123,7 @@ class SensorParams:
         """Every noise figure (white noise, biases, gain errors) times `k`; quantisation kept."""
         return replace(self, encoder_noise=self.encoder_noise * k, current_noise=self.current_noise * k,
                        gyro_noise=self.gyro_noise * k, gyro_bias=self.gyro_bias * k,
-                       gyro_bias_sigma=self.gyro_bias_sigma * k, accel_noise=self.accel_noise * k,
+                       gyro_bias_sigma=self.gyro_bias_sigma * k, gyro_drift=self.gyro_drift * k, accel_noise=self.accel_noise * k,
                        accel_bias_sigma=self.accel_bias_sigma * k, fsr_noise=self.fsr_noise * k,
                        fsr_noise_rel=self.fsr_noise_rel * k, fsr_gain_sigma=self.fsr_gain_sigma * k)
 
@@ -230,13 +238,17 @@ class SensorExtras:
         self.accel_bias = rng.normal(0.0, params.accel_bias_sigma, 3) if params.accel_bias_sigma > 0 else np.zeros(3)
         g = params.fsr_gain_sigma
         self.fsr_gain = {s: (1.0 + rng.normal(0.0, g, 4)) if g > 0 else np.ones(4) for s in ("L", "R")}
+        self.rng_drift = np.random.default_rng([int(seed), 8])
 
     @staticmethod
     def active(p: SensorParams) -> bool:
-        return any(v > 0 for v in (p.current_quantum, p.gyro_quantum, p.gyro_bias_sigma, p.accel_quantum,
+        return any(v > 0 for v in (p.current_quantum, p.gyro_quantum, p.gyro_bias_sigma, p.gyro_drift, p.accel_quantum,
                                    p.accel_bias_sigma, p.fsr_quantum, p.fsr_gain_sigma, p.fsr_noise_rel))
 
     def imu(self, gyro: np.ndarray, accel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One cycle's IMU reading (the gyro bias takes one step of its drift per call)."""
+        if self.p.gyro_drift > 0:
+            self.gyro_bias = self.gyro_bias + self.rng_drift.normal(0.0, self.p.gyro_drift * math.sqrt(IMU_CYCLE_S), 3)
         return (_quantise(gyro + self.gyro_bias, self.p.gyro_quantum),
                 _quantise(accel + self.accel_bias, self.p.accel_quantum))
 
