@@ -17,16 +17,18 @@ Resumable (`--state`, default out/bench/realism_noise.state.json).
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import io
 import json
 import math
-import sys
 from pathlib import Path
 
+from naokit import cli_common as cc
+from naokit.benchmark import run_script
 from naokit.cli import main as naokit
+from naokit.errors import InputError
 from naokit.fileio import atomic_write_json
+from naokit.sim.realism_bench import tables_text
 
 CONFIGS = {"ideal": [], "ideal x3": ["--noise-scale", "3"], "realistic": ["--realism", "realistic"],
            "realistic x3": ["--realism", "realistic", "--noise-scale", "3"]}
@@ -38,7 +40,7 @@ def _run(argv: list[str]) -> dict:
     with contextlib.redirect_stdout(buf):
         rc = naokit(argv)
     if rc != 0:
-        raise SystemExit(f"naokit {' '.join(argv)} failed with exit {rc}")
+        raise InputError(f"naokit {' '.join(argv)} failed with exit {rc}")
     return json.loads(buf.getvalue())
 
 
@@ -59,15 +61,18 @@ def legs_cell(seed: int, cfg: str, root: Path) -> dict:
             "observable": len(r["observable_joints"])}
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--seeds", default="1,2,3", help="camera robots")
-    ap.add_argument("--leg-seeds", default="1", help="leg robots (a calibration takes minutes)")
-    ap.add_argument("--state", default="out/bench/realism_noise.state.json")
-    ap.add_argument("--json", action="store_true")
-    a = ap.parse_args()
-    seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
-    leg_seeds = [int(s) for s in a.leg_seeds.split(",") if s.strip()]
+def options(ap) -> None:
+    seeds = cc.float_list(0, cc.SEED_MAX)
+    ap.add_argument("--seeds", type=seeds, default=[1, 2, 3], help="camera robots (default 1,2,3)")
+    ap.add_argument("--leg-seeds", type=seeds, default=[1], help="leg robots (a calibration takes minutes; default 1)")
+    ap.add_argument("--state", type=cc.output_file, default="out/bench/realism_noise.state.json")
+
+
+def bench(a, progress) -> dict:
+    seeds = [int(s) for s in a.seeds]
+    leg_seeds = [int(s) for s in a.leg_seeds]
+    if any(s != int(s) for s in [*a.seeds, *a.leg_seeds]):
+        raise InputError("--seeds / --leg-seeds: whole numbers")
     state_path = Path(a.state)
     state = json.loads(state_path.read_text()) if state_path.exists() else {}
     root = state_path.parent / "realism_noise"
@@ -78,7 +83,7 @@ def main() -> int:
                 if key not in state:
                     state[key] = fn(s, cfg, root)
                     atomic_write_json(state_path, state)
-                    print(key, state[key], file=sys.stderr, flush=True)
+                    progress(f"{key} {state[key]}")
 
     def mean(kind, cfg, field, ss):
         v = [state[f"{kind}|{cfg}|{s}"][field] for s in ss]
@@ -90,7 +95,8 @@ def main() -> int:
                 for cfg in LEG_CONFIGS]
     res = {
         "name": "realism_noise",
-        "command": f"nice .venv/bin/python benchmarks/realism_noise.py --seeds {a.seeds} --leg-seeds {a.leg_seeds}",
+        "command": "nice .venv/bin/python benchmarks/realism_noise.py --seeds " + ",".join(map(str, seeds))
+                   + " --leg-seeds " + ",".join(map(str, leg_seeds)),
         "seeds": {"camera": seeds, "legs": leg_seeds},
         "scene_set": "camera: the standard simulated shot set per seed (true offsets +-3 deg); legs: factory offsets "
                      "sigma 1 deg of each seed",
@@ -102,15 +108,8 @@ def main() -> int:
              "columns": ["noise", "RMS error observable [deg]", "RMS error all 11 [deg]"], "rows": leg_rows},
         ],
     }
-    if a.json:
-        print(json.dumps(res, indent=2))
-    else:
-        for t in res["tables"]:
-            print(t["title"])
-            for r in t["rows"]:
-                print(" | ".join(str(x) for x in r))
-    return 0
+    return res
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run_script(__doc__, options, bench, tables_text, seed_default=None))

@@ -15,7 +15,7 @@ The walks are independent jobs on `naokit.executor` (`--workers N`); finished wa
 in `--state` (a folder, one file per walk) and not walked again on the next start.
 
     nice .venv/bin/python benchmarks/realism_odometry.py [--runs 24] [--seed 1] [--speeds 50,100,150,200]
-        [--ideal-runs 8] [--share-speeds 100] [--workers 3] [--state out/bench/realism_odometry] [--json]
+        [--ideal-runs 8] [--share-runs 16] [--share-speeds 100] [--workers 3] [--state out/bench/realism_odometry] [--json]
 """
 
 from __future__ import annotations
@@ -45,6 +45,8 @@ def options(ap) -> None:
     ap.add_argument("--speeds", type=speeds, default=[50.0, 100.0, 150.0, 200.0], help="speeds of Table 4.1 [mm/s]")
     ap.add_argument("--share-speeds", type=speeds, default=[100.0], help="speeds of the one-source-off surveys [mm/s] "
                     f"(default 100: the report's largest spread; each speed costs {len(OFF_CASES)} cases)")
+    ap.add_argument("--share-runs", type=cc.positive_int(100000), default=16,
+                    help="paired walks per one-source-off case (the first N runs of realistic; >= 2)")
     ap.add_argument("--sources", type=cc.choice_list(*SOURCES), default=list(SOURCES), help="sources to switch off one at a time")
     ap.add_argument("--bootstrap", type=cc.positive_int(10**6), default=4000, help="bootstrap resamples")
     ap.add_argument("--state", type=cc.output_dir, default="out/bench/realism_odometry",
@@ -57,16 +59,19 @@ def _r(x, nd=3):
 
 
 def run(a, progress) -> dict:
-    if a.runs < 2 or a.ideal_runs < 2:
-        raise InputError("--runs and --ideal-runs must be at least 2 (a spread needs two runs)")
+    if min(a.runs, a.ideal_runs, a.share_runs) < 2:
+        raise InputError("--runs, --ideal-runs and --share-runs must be at least 2 (a spread needs two runs)")
+    if a.share_runs > a.runs:
+        raise InputError(f"--share-runs {a.share_runs} exceeds --runs {a.runs} (the shares pair with realistic's runs)")
     speeds, share_speeds, sources = a.speeds, a.share_speeds, a.sources
     cells = [("ideal", v) for v in speeds] + [("realistic", v) for v in sorted(set(speeds) | set(share_speeds))]
     cells += [(f"off:{s}", v) for v in share_speeds for s in sources]
     def n_runs(case):
-        return a.ideal_runs if case == "ideal" else a.runs
+        return a.ideal_runs if case == "ideal" else a.share_runs if case.startswith("off:") else a.runs
 
     jobs = [Job(f"{case}@{v:g}#{k}", walk_job, (case, v, a.seed, 1000 * a.seed + k), seed=1000 * a.seed + k)
             for case, v in cells for k in range(n_runs(case))]
+    jobs.sort(key=lambda j: (j.key.startswith("off:"), int(j.key.split("#")[1])))  # run k of every source together
     store = ResultStore(a.state / f"seed{a.seed}")  # one walk per file, keyed case@speed#run
     sweep = run_jobs(jobs, executor_from_args(a, len(jobs)), store, progress=True)
     if sweep.failures:
@@ -94,7 +99,7 @@ def run(a, progress) -> dict:
     shares = []
     for v in share_speeds:
         cases = ["realistic"] + [f"off:{s}" for s in sources]
-        ok = [k for k in range(a.runs) if not any(walks(c, v)[k]["fell"] for c in cases)]
+        ok = [k for k in range(a.share_runs) if not any(walks(c, v)[k]["fell"] for c in cases)]
         base = [walks("realistic", v)[k]["heading_error_rad"] for k in ok]
         sh = variance_shares(base, {s: [walks(f"off:{s}", v)[k]["heading_error_rad"] for k in ok] for s in sources},
                              a.bootstrap, a.seed)
@@ -108,7 +113,7 @@ def run(a, progress) -> dict:
         "name": "realism_odometry",
         "seeds": {"robot": a.seed, "runs": f"run seeds 1000*{a.seed}+0..{a.runs - 1} (same in every case and speed)"},
         "scene_set": "report 4.1: 1 m straight walks from (-3.2, 0) m towards the centre, factory offsets of robot --seed",
-        "runs": a.runs, "ideal_runs": a.ideal_runs, "bootstrap": a.bootstrap, "sources": sources, "sweep": sweep.to_json(),
+        "runs": a.runs, "ideal_runs": a.ideal_runs, "share_runs": a.share_runs, "bootstrap": a.bootstrap, "sources": sources, "sweep": sweep.to_json(),
         "tables": [
             {"name": "table41", "title": f"Heading error of the odometry after 1 m [rad]: report Table 4.1 vs simulator "
                                          f"({a.ideal_runs} ideal / {a.runs} realistic runs per speed, robot seed {a.seed}; "
@@ -117,7 +122,7 @@ def run(a, progress) -> dict:
                          "realistic mean", "realistic std", "realistic std CI", "report std / realistic std", "falls"],
              "rows": table41},
             {"name": "shares", "title": "Share of each source in the variance of the heading error under realistic "
-                                        "(that source off, paired runs; 95 % bootstrap CI)",
+                                        f"(that source off, {a.share_runs} paired runs; 95 % bootstrap CI)",
              "columns": ["speed [mm/s]", "source off", "runs", "realistic std [rad]", "std without [rad]",
                          "share [%]", "share 95 % CI [%]", "runs for a +-10 pp CI"],
              "rows": shares},

@@ -20,17 +20,18 @@ kept beside it).
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 from scipy import stats
 
+from naokit import cli_common as cc
+from naokit.benchmark import run_script
 from naokit.fileio import atomic_write_json
 from naokit.sim.realism import parse, use
+from naokit.sim.realism_bench import tables_text
 
 SPEED, DISTANCE = 150.0, 2000.0
 Z = 1.645 + 0.842  # one-sided alpha 0.05, power 0.8
@@ -103,30 +104,16 @@ def run(runs: int, seed: int, realism, state_path: Path, log=print) -> dict:
     }
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--runs", type=int, default=12)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--realism", default="realistic")
-    ap.add_argument("--noise-scale", type=float, default=1.0)
-    ap.add_argument("--state", default="out/bench/realism_straight.state.json")
-    ap.add_argument("--json", action="store_true")
-    a = ap.parse_args()
-    if a.runs < 3:
-        raise SystemExit("--runs must be at least 3")
-    realism = parse(a.realism, None, a.noise_scale)
-    res = run(a.runs, a.seed, realism, Path(a.state), log=lambda m: print(m, file=sys.stderr, flush=True))
-    if a.json:
-        print(json.dumps(res, indent=2))
-    else:
-        t = res["tables"][0]
-        print(t["title"])
-        print(" | ".join(t["columns"]))
-        for r in t["rows"]:
-            print(" | ".join(str(x) for x in r))
-        print("test:", res["test"])
-    return 0
+def options(ap) -> None:
+    ap.add_argument("--runs", type=cc.int_range(3, 100000), default=12, help="straight walks per case (>= 3)")
+    ap.add_argument("--realism", default="realistic", help="ideal or realistic (default: realistic)")
+    ap.add_argument("--noise-scale", type=cc.nonneg_float(hi=100), default=1.0)
+    ap.add_argument("--state", type=cc.output_file, default="out/bench/realism_straight.state.json")
+
+
+def _run(a, progress) -> dict:
+    return run(a.runs, a.seed, parse(a.realism, None, a.noise_scale), Path(a.state), log=progress)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run_script(__doc__, options, _run, tables_text))
