@@ -84,6 +84,7 @@ class WorldGameResult:
     colliding_pairs: int  # distinct pairs of robots that touched
     gc_packets_sent: int
     gc_packets_received: list[int]
+    return_packets_received: int  # the players' return data received by the GameController stand-in
     team_messages_sent: list[int]
     states_seen: list[str]
     per_robot: list[RobotStats] = field(default_factory=list)
@@ -199,7 +200,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
     for b in bodies:
         b.engine.start(transition_s=world.dt, settle_s=0.0)
         b.engine.compute_times.clear()
-    homes = [p for p in poses]
+    homes = list(poses)
     lim, ctl = WalkLimits.from_walking_engine(), ControllerParams(dt=BEHAVIOUR_DT)
     addrs = [f"127.0.0.{10 + p}" for p in range(1, players + 1)]
     gc_ep = UdpEndpoint("127.0.0.1", return_port)
@@ -212,7 +213,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
     per_b = max(1, int(round(BEHAVIOUR_DT / world.dt)))
     n = int(round(seconds / world.dt))
     goals = [0, 0]
-    kicks = gc_sent = packet_no = 0
+    kicks = gc_sent = packet_no = returns = 0
     states_seen: list[str] = []
     contact_cycles = 0
     pairs_seen: set[tuple[int, int]] = set()
@@ -257,8 +258,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                         else:
                             v = (0.0, 0.0, 0.0)
                         b.engine.set_speed(*v)
-                returns = gc_ep.recv_all()
-                del returns
+                returns += len(gc_ep.recv_all())
                 state = bots[0].game.state if bots else "playing"
                 if not states_seen or states_seen[-1] != state:
                     states_seen.append(state)
@@ -298,7 +298,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
         sum(s.falls for s in stats), sum(s.getups for s in stats),
         round(sum(b.engine_cpu + float(sum(b.engine.compute_times)) for b in bodies) / cpu, 3),
         round(contact_cycles * world.dt, 2), len(pairs_seen),
-        gc_sent, [r.stats.accepted for r in rx], [c.sent for c in chans], states_seen, stats)
+        gc_sent, [r.stats.accepted for r in rx], returns, [c.sent for c in chans], states_seen, stats)
     res.summary = (f"{players} v {opponents} in one MuJoCo world ({fld.name}), {sim:.0f} s simulated: "
                    f"real-time factor {res.realtime_factor:.2f}x wall, {res.cpu_realtime_factor:.2f}x per CPU second; "
                    f"goals {goals[0]}:{goals[1]}, kicks {kicks}, falls {res.falls}, get-ups {res.getups}, "
