@@ -101,7 +101,7 @@ def _tuning_row(p: str, v: dict) -> list:
     eff = float(diff.mean() / diff.std(ddof=1)) if len(d) > 1 and diff.std(ddof=1) > 0 else math.nan
     n = runs_for_power(eff) if math.isfinite(eff) and eff > 0 else None
     return [p, v["evaluations"], len(d), _r(d.mean()), _r(t.mean()), _r(100.0 * (1.0 - t.mean() / d.mean()), 1),
-            f"{h['tuned_better']}/{len(d)}", _r(test.pvalue, 3) if test is not None else None, _r(eff, 2),
+            f"{h['tuned_better']}/{len(d)}", float(f"{test.pvalue:.2g}") if test is not None else None, _r(eff, 2),
             n if n is not None else "no gain"]
 
 
@@ -117,7 +117,7 @@ def _pareto_row(p: str, v: dict) -> list:
     eff = (d.mean() - c.mean()) / pooled if pooled > 0 else math.nan
     n = runs_for_power(eff) if math.isfinite(eff) and eff > 0 else None
     return [p, v["chosen"], _r(v["gain"], 2), len(d), _r(d.mean(), 5), _r(c.mean(), 5),
-            _r(d.mean() / max(c.mean(), 1e-12), 2), _r(test.pvalue, 3), _r(eff, 2), n if n is not None else "no gain"]
+            _r(d.mean() / max(c.mean(), 1e-12), 2), float(f"{test.pvalue:.2g}"), _r(eff, 2), n if n is not None else "no gain"]
 
 
 def _guard_row(p: str, v: dict) -> list:
