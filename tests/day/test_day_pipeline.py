@@ -19,6 +19,8 @@ from naokit.fileio import atomic_write_json, read_json
 
 @dataclass
 class Number(Artefact):
+    """A float artefact; `Square` is the same format under another kind and file."""
+
     KIND = "number"
     FILE = "number.json"
     value: float
@@ -31,18 +33,9 @@ class Number(Artefact):
         return cls(read_json(path)["value"])
 
 
-@dataclass
-class Square(Artefact):
+class Square(Number):
     KIND = "square"
     FILE = "square.json"
-    value: float
-
-    def save(self, path: Path) -> None:
-        atomic_write_json(path, {"value": self.value})
-
-    @classmethod
-    def load(cls, path: Path):
-        return cls(read_json(path)["value"])
 
 
 class Ctx:

@@ -10,8 +10,8 @@ import pytest
 
 from naokit.cli import main
 from naokit.day.pipeline import DayFolder, run_day
+from naokit.day.real_robot import LolaDayRobot
 from naokit.day.report import write_report
-from naokit.day.robots import LolaDayRobot
 from naokit.day.stages import STAGES, DayContext
 
 CHROMIUM = "/usr/bin/chromium"
@@ -41,15 +41,15 @@ def _render(path, screenshot):
 
 
 def test_report_of_a_failed_day_shows_the_reason_in_chromium(tmp_path):
-    # a real robot over LoLA without the regions page: the first stage stops with a clear reason
+    # a real robot over LoLA without a camera: the first stage stops with a clear reason
     folder = DayFolder(tmp_path / "day")
     folder.claim({"robot": "lola:test"})
-    robot = LolaDayRobot("lola:test", robot=None)
+    robot = LolaDayRobot("lola:test")
     recs = run_day(STAGES, folder, DayContext(robot, folder.root))
     assert [r.status for r in recs] == ["failed"] + ["not run"] * (len(STAGES) - 1)
     path = write_report(folder.root, None, 1.0, 0.5)
     text, images = _render(path, tmp_path / "failed.png")
-    assert "camera-settings" in text and "failed" in text and "not wired into the day" in text
+    assert "camera-settings" in text and "failed" in text and "--camera-top DEVICE" in text
     assert "0.0118 deg/mm" in text  # the report's figures table is always there
 
 

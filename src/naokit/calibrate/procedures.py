@@ -149,31 +149,29 @@ class Template:
             self.robot.step(1)
             self._check_temperature()
 
-    def mean_currents(self, seconds: float) -> np.ndarray:
-        """Average of the 26 motor currents [A] over `seconds` (sampled every cycle)."""
+    def _mean(self, seconds: float, read, what: str) -> np.ndarray:
+        """Average of a (26,) reading over `seconds` (sampled every control cycle); a reading
+        with the wrong shape or a NaN leg value stops the calibration."""
         n = max(1, int(round(seconds / self.robot.dt)))
         acc = np.zeros(len(JOINT_NAMES))
         for _ in range(n):
             self.robot.step(1)
             self._check_temperature()
-            c = np.asarray(self.robot.currents(), dtype=float)
-            if c.shape != (len(JOINT_NAMES),) or not np.all(np.isfinite(c[LEG_MOTOR_IDX])):
-                raise SafetyStop("motor current readings are missing or NaN - calibration stopped")
-            acc += np.abs(c)
-        self.evaluations += 1
+            v = np.asarray(read(), dtype=float)
+            if v.shape != (len(JOINT_NAMES),) or not np.all(np.isfinite(v[LEG_MOTOR_IDX])):
+                raise SafetyStop(f"{what} are missing or NaN - calibration stopped")
+            acc += v
         return acc / n
 
+    def mean_currents(self, seconds: float) -> np.ndarray:
+        """Average of the 26 motor currents [A] (absolute values) over `seconds`."""
+        out = self._mean(seconds, lambda: np.abs(np.asarray(self.robot.currents(), dtype=float)),
+                         "motor current readings")
+        self.evaluations += 1
+        return out
+
     def mean_angles(self, seconds: float) -> np.ndarray:
-        n = max(1, int(round(seconds / self.robot.dt)))
-        acc = np.zeros(len(JOINT_NAMES))
-        for _ in range(n):
-            self.robot.step(1)
-            self._check_temperature()
-            q = np.asarray(self.robot.joint_angles(), dtype=float)
-            if not np.all(np.isfinite(q[LEG_MOTOR_IDX])):
-                raise SafetyStop("joint angle readings are NaN - calibration stopped")
-            acc += q
-        return acc / n
+        return self._mean(seconds, self.robot.joint_angles, "joint angle readings")
 
     def check_in_template(self) -> None:
         """Refuse to calibrate a robot that is not (correctly) in the template."""
@@ -291,8 +289,68 @@ def current_method(template: Template, mode: str = "sequential", state: Calibrat
         raise
     if state_file:
         state.save(state_file)
-    return CalibrationResult(mode, _with_mirror(state.offsets), state.sweeps, robot.time() - t_start,
+    return CalibrationResult(mode, with_mirror(state.offsets), state.sweeps, robot.time() - t_start,
                              template.evaluations, resumed)
+
+
+def knee_bend_patterns() -> dict[str, dict[str, float]]:
+    """Per leg the knee-bend pattern (hip pitch -a, knee +2a, ankle pitch -a), unit length:
+    the direction the straight template cannot observe (`naokit.calibrate.observability`)."""
+    w = 1.0 / math.sqrt(6.0)
+    return {f"{s}KneeBend": {f"{s}HipPitch": -w, f"{s}KneePitch": 2 * w, f"{s}AnklePitch": -w} for s in "LR"}
+
+
+def pattern_method(template: Template, start: dict[str, float], patterns: dict[str, dict[str, float]],
+                   mode: str = "matched", expected_currents: np.ndarray | None = None,
+                   progress: ProgressFn | None = None) -> CalibrationResult:
+    """The current method along offset patterns instead of single joints: for each pattern `u`
+    the offsets `start + s u` are visited on a grid of `s` (forward and back, `iterations`
+    times, the template's config), the `s` with the least objective is kept (`mode`: "matched"
+    = the summed squared difference to `expected_currents`, else `_objective`), the range shrinks
+    after every round. Used in a second posture
+    for the directions the first one did not observe."""
+    cfg = template.config
+    if mode == "matched" and (expected_currents is None or np.asarray(expected_currents).shape != (len(JOINT_NAMES),)):
+        raise InputError("matched mode needs the expected currents (26,) of a calibrated robot")
+    offsets = {j: float(start.get(j, 0.0)) for j in LEG_MOTORS}
+    robot = template.robot
+    t0 = robot.time()
+    template.apply(offsets)
+    template.hold(0.5)
+    template.check_in_template()
+    sweeps: list[Sweep] = []
+    rng_ = cfg.range
+    rnd = 0
+    while rng_ >= cfg.min_range and rnd < cfg.max_rounds:
+        for name, u in patterns.items():
+            grid = np.linspace(-rng_, rng_, cfg.points)
+            sums, counts = np.zeros(cfg.points), np.zeros(cfg.points)
+            for _ in range(cfg.iterations):
+                for idx in list(range(cfg.points)) + list(range(cfg.points - 1, -1, -1)):
+                    trial = dict(offsets)
+                    for j, w in u.items():
+                        trial[j] += w * float(grid[idx])
+                    template.apply(trial)
+                    template.hold(cfg.dwell_s)
+                    c = template.mean_currents(cfg.average_s)
+                    if mode == "matched":  # squares: a smooth bowl whose floor (noise) does not flatten it
+                        val = float(np.sum((c[LEG_MOTOR_IDX] - expected_currents[LEG_MOTOR_IDX]) ** 2))
+                    else:
+                        val = _objective(c, name, mode, expected_currents)
+                    sums[idx] += val
+                    counts[idx] += 1
+                    if progress:
+                        progress(Progress(rnd, name, float(grid[idx]), val, float(c[LEFT_IDX].sum()),
+                                          float(c[RIGHT_IDX].sum()), rng_, robot.time()))
+            mean = sums / counts
+            best = float(grid[int(np.argmin(mean))])
+            for j, w in u.items():
+                offsets[j] += w * best
+            sweeps.append(Sweep(rnd, name, grid.tolist(), mean.tolist(), best))
+            template.apply(offsets)
+        rnd += 1
+        rng_ *= cfg.shrink
+    return CalibrationResult(f"pattern-{mode}", with_mirror(offsets), sweeps, robot.time() - t0, template.evaluations)
 
 
 def gyro_calibration(template: Template, offsets: dict[str, float]) -> dict[str, float]:
@@ -329,10 +387,10 @@ def gyro_calibration(template: Template, offsets: dict[str, float]) -> dict[str,
     out["LHipPitch"] += best
     out["RHipPitch"] += best
     template.apply(out)
-    return _with_mirror(out)
+    return with_mirror(out)
 
 
-def _with_mirror(offsets: dict[str, float]) -> dict[str, float]:
+def with_mirror(offsets: dict[str, float]) -> dict[str, float]:
     out = dict(offsets)
     out["RHipYawPitch"] = out.get("LHipYawPitch", 0.0)
     return out

@@ -25,14 +25,28 @@ from naokit.calibrate.procedures import (
     Template,
     current_method,
     gyro_calibration,
+    knee_bend_patterns,
+    pattern_method,
     rms_error,
     sensor_method,
+    with_mirror,
 )
 from naokit.errors import InputError
 from naokit.robot.port import JOINT_INDEX
 
 METHODS = ("sensors", "currents", "summed", "matched")
 FIXTURES = {"feet": "template", "torso": "template_torso"}
+# The second posture (`second_knee`): the torso-clamped template with the knees bent
+# (`naokit.sim.bent_template`), where each leg's knee-bend pattern strains the chain. By default
+# the current method sweeps the two knee-bend patterns themselves there (`pattern_method`,
+# currents matched to a calibrated robot's in the same template, starting from the first
+# posture's result); `SECOND_MODE` "matched"/"sequential" revisit the pitch joints one by one.
+SECOND_KNEE_DEG = 60.0
+SECOND_ORDER = ["LHipPitch", "RHipPitch", "LKneePitch", "RKneePitch", "LAnklePitch", "RAnklePitch"]
+SECOND_RANGE_DEG = 1.0
+SECOND_MODE = "pattern"  # or "matched" / "sequential": the pitch joints one at a time (SECOND_ORDER)
+SECOND_PATTERN_RANGE_DEG = 3.0  # the pattern method: the straight template left this direction unobserved
+SECOND_PATTERN_AVERAGE_S = 0.5
 
 
 @dataclass
@@ -108,9 +122,13 @@ def observable_joints(fixture: str, seed: int = 0) -> list[str]:
 def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gyro: bool = False,
                   config: CalibrationConfig | None = None, state_file: Path | None = None,
                   resume: bool = False, progress: ProgressFn | None = None,
-                  observable: list[str] | None = None, init: str = "zero", robot=None) -> SimCalibration:
+                  observable: list[str] | None = None, init: str = "zero", robot=None,
+                  second_knee: float | None = None) -> SimCalibration:
     """`robot`: drive this `Robot` port instead of a new simulated one (e.g. a LoLA robot,
-    `naokit.robot.lola_tasks`); `faults` None = the true offsets are unknown (NaN errors)."""
+    `naokit.robot.lola_tasks`); `faults` None = the true offsets are unknown (NaN errors).
+    `second_knee` [rad]: after the template, the current method again on the pitch joints in the
+    bent-knee template (`SECOND_ORDER`, +-`SECOND_RANGE_DEG` around the first result); its state
+    file is `state_file` with the suffix `.second.json`. The fixture must be `torso`."""
     if method not in METHODS:
         raise InputError(f"--method: expected one of {', '.join(METHODS)}, got {method!r}")
     cfg = config or load_config()
@@ -128,25 +146,68 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
         state = None
         if resume and state_file is not None and Path(state_file).exists():
             state = CalibrationState.load(Path(state_file))
-            if state.finished:
+            second_started = second_knee is not None and Path(state_file).with_suffix(".second.json").exists()
+            if state.finished and not second_started:
                 state = None  # a finished run is not resumed: start anew
         mode = {"currents": "sequential", "summed": "summed", "matched": "matched"}[method]
         expected = expected_currents(fixture, cfg) if method == "matched" else None
         if init not in ("zero", "sensors"):
             raise InputError(f"--init: expected zero or sensors, got {init!r}")
-        initial = sensor_method(tpl) if init == "sensors" and state is None else None
-        res = current_method(tpl, mode=mode, state=state, state_file=state_file, progress=progress,
-                             expected_currents=expected, initial=initial)
-        est, sweeps, evals, resumed = res.offsets, res.sweeps, res.evaluations, res.resumed
+        if state is not None and state.finished:  # the first posture is done; resume in the second
+            est, sweeps, evals, resumed = with_mirror(state.offsets), list(state.sweeps), 0, True
+        else:
+            initial = sensor_method(tpl) if init == "sensors" and state is None else None
+            res = current_method(tpl, mode=mode, state=state, state_file=state_file, progress=progress,
+                                 expected_currents=expected, initial=initial)
+            est, sweeps, evals, resumed = res.offsets, res.sweeps, res.evaluations, res.resumed
+    sim_s = robot.time()
+    if second_knee is not None and method != "sensors":
+        if fixture != "torso":
+            raise InputError("the second posture (bent knees) is a torso-clamped template: use --fixture torso")
+        res2 = second_posture(faults, seed, est, cfg, second_knee, state_file, resume, progress)
+        est, sweeps, evals = res2.offsets, sweeps + res2.sweeps, evals + res2.evaluations
+        sim_s += res2.sim_seconds
     if gyro:
         est = gyro_calibration(tpl, est)
-    sim_s = robot.time()
     truth = true_calibration(faults) if faults is not None else {}
     obs = observable if observable is not None else observable_joints(fixture)
     return SimCalibration(
         method, fixture, gyro, {j: est[j] for j in LEG_MOTORS}, truth,
         math.degrees(rms_error(est, truth, obs)) if obs and truth else math.nan,
         math.degrees(rms_error(est, truth, LEG_MOTORS)) if truth else math.nan, obs, sim_s, time.perf_counter() - t0, evals, sweeps, resumed)
+
+
+def second_posture(faults, seed: int, start: dict[str, float], config: CalibrationConfig, knee: float,
+                   state_file: Path | None = None, resume: bool = False, progress: ProgressFn | None = None):
+    """The current method on `SECOND_ORDER` in the bent-knee template, from `start`."""
+    from dataclasses import replace
+
+    from naokit.sim import Faults
+    from naokit.sim.bent_template import bent_posture, bent_template_robot
+
+    if SECOND_MODE == "pattern":  # the strain along the pattern is small: longer current averages
+        cfg = replace(config, range=math.radians(SECOND_PATTERN_RANGE_DEG), average_s=SECOND_PATTERN_AVERAGE_S)
+    else:
+        cfg = replace(config, order=list(SECOND_ORDER), range=math.radians(SECOND_RANGE_DEG))
+    robot = bent_template_robot(faults, seed, knee)
+    tpl = Template(robot, bent_posture(knee).angles, cfg)
+    sf = None if state_file is None else Path(state_file).with_suffix(".second.json")
+    state = None
+    if resume and sf is not None and sf.exists():
+        state = CalibrationState.load(sf)
+        state = None if state.finished else state
+    # matched: with the knees bent the legs' own weight loads the knees and hips, so the least
+    # current is not at the true offset; the currents are matched to those of a calibrated
+    # robot in the same template (the model's expectation, as `expected_currents`)
+    ref = Template(bent_template_robot(Faults.none(), 1000, knee), bent_posture(knee).angles, cfg)
+    ref.apply({})
+    ref.hold(1.0)
+    expected = ref.mean_currents(2.0)
+    if SECOND_MODE == "pattern":
+        return pattern_method(tpl, start, knee_bend_patterns(), "matched", expected, progress)
+    return current_method(tpl, mode=SECOND_MODE, state=state, state_file=sf, progress=progress,
+                          expected_currents=expected if SECOND_MODE == "matched" else None,
+                          initial={j: start[j] for j in LEG_MOTORS} if state is None else None)
 
 
 def calibration_of(result: SimCalibration):

@@ -2,6 +2,7 @@
 proof that it walks straight, and the exports for team frameworks (report chapters 3 and 4).
 
     naokit day [--robot sim|lola:ADDRESS] [--robot-seed S] [--out DIR] [--only STAGE ...] [--json]
+               [--camera-top DEV --camera-bottom DEV --camera-regions FILE --end-mm X Y ... | --sim-truth H:P]
 
 The stages and the artefacts they pass are in `naokit.day.stages`, the pipeline (resume,
 `--only`, failures, the folder layout) in `naokit.day.pipeline`, the simulated robot with its
@@ -39,6 +40,19 @@ def register(sub) -> None:
     p.add_argument("--only", nargs="*", default=None, metavar="STAGE",
                    help=f"rerun only these stages with the artefacts already in DIR ({names})")
     p.add_argument("--json", action="store_true", help="print one JSON object at the end")
+    r = p.add_argument_group("real robot (--robot lola:...; see naokit.day.real_robot)")
+    r.add_argument("--camera-top", default=None, metavar="DEVICE",
+                   help="the robot's top camera (V4L2, e.g. /dev/video-top): camera-settings and camera-matrix")
+    r.add_argument("--camera-bottom", default=None, metavar="DEVICE",
+                   help="the robot's bottom camera (V4L2, e.g. /dev/video-bottom): camera-matrix")
+    r.add_argument("--camera-regions", type=cc.input_file, default=None, metavar="FILE",
+                   help="colour regions marked on the regions page (`naokit ui --camera-device DEVICE`, page /camera)")
+    r.add_argument("--end-mm", type=cc.finite_float(-20000, 20000, "mm"), nargs=2, action="append", default=None,
+                   metavar=("X", "Y"),
+                   help="walk-check: the measured end point of one walk (tape from the start, x forward, y left, mm); "
+                        "once per walk, the walks without the calibration first (default: asked after each walk)")
+    r.add_argument("--sim-truth", type=cc.host_port, default=None, metavar="HOST:PORT",
+                   help="SIMULATOR ONLY: walk-check end points from `naokit sim serve-lola --truth HOST:PORT`")
     add_realism_args(p, default="realistic")  # --realism / --realism-off / --noise-scale of the simulated robot
     p.set_defaults(func=_run)
     register_bench(sub)
@@ -57,6 +71,15 @@ def _run(args) -> int:
     seed = args.robot_seed if args.robot_seed is not None else args.legacy_seed
     if kind != "sim" and seed is not None:
         raise InputError("--robot-seed is for the simulated robot only")
+    real = {"camera_top": args.camera_top, "camera_bottom": args.camera_bottom, "regions": args.camera_regions,
+            "end_mm": [tuple(p) for p in args.end_mm or []], "sim_truth": args.sim_truth}
+    if kind == "sim" and any(v for v in real.values()):
+        raise InputError("--camera-top/--camera-bottom/--camera-regions/--end-mm/--sim-truth are for a real robot "
+                         "(--robot lola:...)")
+    if args.end_mm and args.sim_truth:
+        raise InputError("--end-mm and --sim-truth both give the walk-check end points: choose one")
+    if real["regions"] is not None:
+        real["regions"] = str(real["regions"])
     seed = DEFAULT_SEED if seed is None else seed
     folder = DayFolder(Path(args.out))
     identity = {"robot": "sim", "robot_seed": seed} if kind == "sim" else {"robot": robot_spec}
@@ -65,7 +88,7 @@ def _run(args) -> int:
 
         identity["realism"] = from_args(args).label()
     folder.claim(identity)  # refuses a folder of another robot before any work
-    robot = open_day_robot(robot_spec, seed)
+    robot = open_day_robot(robot_spec, seed, **({} if kind == "sim" else real))
 
     def say(msg: str) -> None:
         print(msg, file=sys.stderr if args.json else sys.stdout, flush=True)

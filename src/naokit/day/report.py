@@ -3,7 +3,7 @@ as a data URI, the style is inline, there is no script).
 
 Per stage: what was done, its status (a failed stage shows its error), its key numbers and the
 pictures a person wants to look at - fitness curves and colour clusters of the tuned settings,
-chessboard overlays before (red) and after (blue) the camera calibration, offsets estimated vs
+field-line overlays before (red) and after (blue) the camera calibration, offsets estimated vs
 true (simulator only), the motor currents per joint during the leg sweeps, the walked paths
 before and after the calibration (lateral deviation over the walked distance: zoomed on the
 path, not the field) - and a table of the 2012 report's own figures next to naokit's.
@@ -46,16 +46,19 @@ WHAT = {
                        "colours (field green, ball orange, goal yellow and blue, line white, robot red) lie far apart "
                        "(f1 = sum of the pairwise distances of the cluster means in YUV), 100 settings changes with 2 s "
                        "of camera latency each; on the simulator a global search gives the reference optimum.",
-    "camera-matrix": "The robot looked at chessboards lying and standing around it (head left, straight, right; "
-                     "top and bottom camera; near and far), with the tuned camera settings. The corners found in the "
-                     "images were matched to where the robot model expects them, and least squares fitted body "
-                     "roll/tilt, head pan/tilt and roll/tilt/pan of each camera.",
+    "camera-matrix": "The robot stood at a known spot on the field and swept its head (5 pans at 2 tilts, B-Human's "
+                     "sweep), taking top and bottom camera images with the tuned camera settings. The field-line "
+                     "points found in the images were matched to the field model's lines, and least squares fitted "
+                     "body roll/tilt and roll/tilt/pan of each camera (HULKs' parameters; the robot's yaw on the "
+                     "spot is fitted as well).",
     "legs": "The robot stood in the calibration template (feet strapped, torso clamped, arms limp). The sensor method "
             "gave a first estimate; then each leg joint in turn stepped through angles around its offset, forward and "
-            "back, and kept the angle of least motor current, with a shrinking range.",
-    "walk-check": "The robot walked straight across the field three times without and three times with the leg "
+            "back, and kept the angle of least motor current, with a shrinking range. In a second posture - the same "
+            "template with the knees bent - the two knee-bend patterns the straight legs cannot show were swept as a "
+            "whole, matching the currents of a calibrated robot in that posture (simulator).",
+    "walk-check": "The robot walked straight across the field several times without and as many times with the leg "
                   "calibration; the deviation is the heading change from the straight line per walked millimetre, "
-                  "from the ceiling camera's track (report 4.3.6).",
+                  "from the ceiling camera's track (report 4.3.6), averaged over the runs with their spread.",
     "export": "The results were written for naokit and in the files B-Human and HULKs load (conventions: "
               "naokit.export.bhuman / naokit.export.hulks).",
 }
@@ -207,8 +210,8 @@ def _stage_body(name: str, rec: dict, root: Path, truth: dict | None) -> str:
                                        "camera offsets estimated vs true"))
         ov = n.get("overlays", [])
         pick = ov[:1] + [o for o in ov if "bottom" in o][:1] + ov[2:3]
-        parts.append('<p class="muted">green circles: detected corners; red crosses: expected before the calibration; '
-                     'blue plus: expected after</p><div class="grid">'
+        parts.append('<p class="muted">green circles: detected line points; red: the field lines where the uncalibrated '
+                     'robot expects them; blue: after the calibration</p><div class="grid">'
                      + "".join(_file_img(root / o, Path(o).stem) for o in dict.fromkeys(pick)) + "</div>")
     elif name == "legs":
         parts.append(_numbers_table(n, {"estimated_deg", "true_deg"}))

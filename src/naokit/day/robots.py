@@ -6,16 +6,18 @@ measurements; the truth is used for the "estimated vs true" numbers and plots):
 
 * venue lighting - colour temperature, illuminance, lamp position
   (`naokit.vision.settings.testbench.venue_of(seed)`, the same venue `naokit camera tune --seed S` uses);
-* camera mounting offsets - roll, tilt and pan of the top and the bottom camera in the head,
-  the IMU's body roll/tilt and the head's yaw/pitch zero offsets: the 10 parameters of
-  `naokit.vision.matrix.camera_matrix.PARAMS`, uniform in +-3 deg;
-* leg encoder offsets - N(0, 1 deg) per motor (`naokit.sim.Faults.from_seed(seed)`, the robot
-  `naokit walk straight --offsets factory --seed S` walks).
+* camera mounting offsets - roll, tilt and pan of the top and the bottom camera in the head and
+  the IMU's body roll/tilt, uniform in +-3 deg (8 of the 10 parameters of
+  `naokit.vision.matrix.camera_matrix.PARAMS`; the other two, HeadPan/HeadTilt, are the head
+  joints' encoder offsets below);
+* encoder offsets - N(0, 1 deg) per motor, legs and head (`naokit.sim.Faults.from_seed(seed)`,
+  the robot `naokit walk straight --offsets factory --seed S` walks).
 
-The camera images of the camera-matrix stage go through the simulated camera's sensor and ISP
-model (`naokit.vision.adapters.sim_camera.render_pairs`: exposure, gain, white balance, shot and read
-noise, clipping, gamma) with the settings the camera-settings stage tuned, under the venue's
-light: a badly exposed camera gives noisier corners.
+The camera images of the camera-matrix stage are MuJoCo renders of this robot (its true camera
+mounting, its encoder and IMU errors; `naokit.vision.adapters.sim_shots`) that then go through the
+simulated camera's sensor and ISP model (`naokit.vision.adapters.sim_camera.render_pairs`:
+exposure, gain, white balance, shot and read noise, clipping, gamma) with the settings the
+camera-settings stage tuned, under the venue's light: a badly exposed camera loses field lines.
 """
 
 from __future__ import annotations
@@ -26,9 +28,10 @@ from typing import Any
 
 import numpy as np
 
-from naokit.errors import DeviceError, InputError
+from naokit.errors import InputError
 
 CAMERA_OFFSET_MAX_DEG = 3.0
+LINE_SWEEP = "bhuman5"  # head sweep of the camera-matrix shots (naokit.vision.adapters.sim_shots.SWEEPS)
 
 
 def parse_robot(spec: str) -> tuple[str, str]:
@@ -44,36 +47,15 @@ def parse_robot(spec: str) -> tuple[str, str]:
     raise InputError(f"--robot: expected sim or lola:ADDRESS (lola:/tmp/robocup, lola+tcp://HOST:PORT), got {spec!r}")
 
 
-def open_day_robot(spec: str, seed: int):
-    kind, address = parse_robot(spec)
+def open_day_robot(spec: str, seed: int, **real):
+    """The day's robot: `SimDayRobot(seed)` or, for lola:..., `naokit.day.real_robot.LolaDayRobot`
+    with the real robot's options (`real`: camera_top, camera_bottom, regions, end_mm, sim_truth)."""
+    kind, _ = parse_robot(spec)
     if kind == "sim":
         return SimDayRobot(seed)
-    from naokit.robot.connect import open_robot
+    from naokit.day.real_robot import LolaDayRobot
 
-    return LolaDayRobot(address, open_robot(address))
-
-
-class LolaDayRobot:
-    """A real NAO over LoLA. The legs stage runs the template procedures on its `Robot` port;
-    the stages that need more than the port (a camera stream and regions page, the measured end
-    point of a walk) stop with a clear message."""
-
-    kind = "lola"
-
-    def __init__(self, spec: str, robot) -> None:
-        self.spec = spec
-        self.robot = robot
-        self.seed = None
-
-    def identity(self) -> dict:
-        return {"robot": self.spec}
-
-    def truth(self) -> None:
-        return None
-
-    def unsupported(self, what: str):
-        raise DeviceError(f"{what} on a real robot ({self.spec}) is not wired into the day yet: "
-                          "run that step with its own naokit command and rerun the day with --only for the rest")
+    return LolaDayRobot(spec, **real)  # the spec as given: it may carry ?timeout_ms=N
 
 
 class SimDayRobot:
@@ -86,8 +68,14 @@ class SimDayRobot:
 
         self.seed = int(seed)
         self.venue = venue_of(self.seed)
-        self.camera_offsets = random_offsets(np.random.default_rng([self.seed, 14, 1]), CAMERA_OFFSET_MAX_DEG)
-        self.faults = Faults.from_seed(self.seed)
+        cam = random_offsets(np.random.default_rng([self.seed, 14, 1]), CAMERA_OFFSET_MAX_DEG)
+        enc = Faults.from_seed(self.seed).encoder_offsets  # legs AND head (HeadYaw/HeadPitch zero errors)
+        # one MuJoCo robot with all its errors: mis-mounted cameras, IMU mounting, encoder offsets
+        self.faults = Faults(enc, {c: (cam[f"CameraRoll_{c}"], cam[f"CameraTilt_{c}"], cam[f"CameraPan_{c}"])
+                                   for c in ("top", "bottom")}, cam["BodyRoll"], cam["BodyTilt"])
+        from naokit.vision.adapters.sim_shots import true_offsets
+
+        self.camera_offsets = true_offsets(self.faults)  # in the camera-matrix chain's parameters
 
     def identity(self) -> dict:
         return {"robot": "sim", "robot_seed": self.seed}
@@ -103,6 +91,10 @@ class SimDayRobot:
                 "leg_offsets_deg": {j: math.degrees(float(self.faults.encoder_offsets[JOINT_INDEX[j]]))
                                     for j in LEG_MOTORS}}
 
+    def camera_truth(self) -> dict[str, float]:
+        """The hidden camera-matrix offsets [rad] (for the errors in the report only)."""
+        return dict(self.camera_offsets)
+
     # ------------------------------------------------------------------ camera
     def camera(self, rng_key: int = 0):
         from naokit.vision.adapters.sim_camera import SimCamera
@@ -117,23 +109,23 @@ class SimDayRobot:
         regions.set_all(default_regions())
         return regions
 
-    def shoot(self, folder: Path, settings: dict[str, int]):
-        """The standard chessboard shot set of this robot (true mounting offsets), every image
-        exposed through the camera sensor with `settings` under the venue's light."""
+    def shoot_lines(self, folder: Path, settings: dict[str, int]):
+        """The field-line shot set of this robot: MuJoCo renders both cameras of the robot (its
+        true, mis-mounted cameras, its encoder and IMU errors) standing at the calibration pose
+        during B-Human's head sweep (`naokit.vision.adapters.sim_shots.shoot_lines`); every image
+        is then exposed through the camera sensor with `settings` under the venue's light (the
+        sensor adds the noise, so the renderer adds none). Returns the `ShotSet`."""
         import cv2
 
         from naokit.fileio import atomic_write_bytes
-        from naokit.vision.adapters.board_render import RenderOptions, shoot_sim
+        from naokit.vision.adapters.sim_shots import LineShootConfig, shoot_lines
 
-        rng = np.random.default_rng([self.seed, 14, 3])
-        # geometry, optics (blur, vignetting) from the renderer; noise from the sensor model below
-        opts = RenderOptions(noise_dn=0.0, gain_jitter=0.0)
-        ss = shoot_sim(folder, rng, self.camera_offsets, options=opts, robot=f"sim-seed-{self.seed}")
+        ss, _ = shoot_lines(folder, self.seed, LineShootConfig(noise_dn=0.0, sweep=LINE_SWEEP), faults=self.faults,
+                            robot_name=f"sim-seed-{self.seed}")
         sensor_rng = np.random.default_rng([self.seed, 14, 4])
         for shot in ss.shots:
             p = ss.image_path(shot)
-            img = cv2.imread(str(p), cv2.IMREAD_COLOR)
-            out = expose(img, settings, self.venue, sensor_rng)
+            out = expose(cv2.imread(str(p), cv2.IMREAD_COLOR), settings, self.venue, sensor_rng)
             ok, png = cv2.imencode(".png", out)
             atomic_write_bytes(p, png.tobytes())
         return ss
@@ -160,10 +152,10 @@ class SimDayRobot:
                                       None if cal_file is None else str(cal_file), seed=self.seed)
 
 
-def expose(img_bgr: np.ndarray, settings: dict[str, int], venue, rng: np.random.Generator) -> np.ndarray:
+def expose_yuv(img_bgr: np.ndarray, settings: dict[str, int], venue, rng: np.random.Generator) -> np.ndarray:
     """An 8-bit BGR render taken as scene reflectance, lit by the venue's lamp and captured by
     the simulated NAO camera with `settings` (sensor + ISP of `naokit.vision.adapters.sim_camera`);
-    returns the camera's image as 8-bit BGR (full-range BT.601 YUV converted back)."""
+    returns the camera's full-range BT.601 YUV image (H, W, 3) float."""
     from naokit.vision.adapters.sim_camera import (
         SensorModel,
         illuminant_rgb,
@@ -177,7 +169,12 @@ def expose(img_bgr: np.ndarray, settings: dict[str, int], venue, rng: np.random.
     pairs = rad.reshape(h, w // 2, 2, 3)
     z = rng.standard_normal((2,) + pairs.shape, dtype=np.float32)
     yuv = render_pairs(pairs, settings_matrix([settings]), SensorModel(), z[0][None], z[1][None])[0]
-    yuv = yuv.reshape(h, w, 3)
+    return yuv.reshape(h, w, 3)
+
+
+def expose(img_bgr: np.ndarray, settings: dict[str, int], venue, rng: np.random.Generator) -> np.ndarray:
+    """`expose_yuv`, converted back to an 8-bit BGR image."""
+    yuv = expose_yuv(img_bgr, settings, venue, rng)
     y, u, v = yuv[..., 0], yuv[..., 1] - 128.0, yuv[..., 2] - 128.0
     r = y + 1.402 * v
     b = y + 1.772 * u

@@ -12,7 +12,8 @@
 
 Each stage uses naokit's best method by default (the report's variants stay available in the
 area commands): camera settings by the low-budget tuner (100 evaluations, f1 in YUV), the camera
-matrix by least squares over the chessboard shots taken with the tuned settings, the legs by
+matrix from field lines (head sweep at the calibration pose, images taken with the tuned
+settings: `naokit camera calibrate --method lines`), the legs by
 the current method in the torso fixture warm-started from the sensor method, the walk check by
 straight walks across the field before and after applying the given leg calibration.
 """
@@ -39,8 +40,11 @@ from naokit.day.pipeline import Stage, StageOutput
 TUNER, TUNER_FITNESS, TUNER_SPACE, TUNER_STEPS = "cobyqa", "f1", "yuv", 100
 # legs: the variant benchmarks/legs_bench.py found best (README / docs/legs.md)
 LEGS_METHOD, LEGS_FIXTURE, LEGS_INIT = "currents", "torso", "sensors"
-# walk check: the report's straight walk across the field (4.3.6)
-WALK_RUNS, WALK_DISTANCE_MM, WALK_SPEED_MM_S = 3, 1500.0, 150.0
+# walk check: the report's straight walk across the field (4.3.6); on the simulator enough runs
+# per case to see the run-to-run spread, on a real robot 3 (each is carried back to the start)
+WALK_RUNS, WALK_RUNS_REAL, WALK_DISTANCE_MM, WALK_SPEED_MM_S = 8, 3, 1500.0, 150.0
+# legs: the second posture (bent knees, naokit.sim.bent_template) on the simulator
+LEGS_SECOND_KNEE_DEG = 60.0
 
 
 @dataclass
@@ -65,10 +69,7 @@ class DayContext:
 
 # ---------------------------------------------------------------------------- camera-settings
 def camera_settings(ctx: DayContext, inputs) -> StageOutput:
-    if not ctx.sim:
-        ctx.robot.unsupported("camera-settings tuning (camera stream + regions page)")
     from naokit.fileio import atomic_write_json
-    from naokit.vision.adapters.sim_quality import QualityEvaluator, reference_optimum
     from naokit.vision.settings.cli import plot_tune
     from naokit.vision.settings.tuner import TuneConfig, tune, tuned_space
 
@@ -79,79 +80,42 @@ def camera_settings(ctx: DayContext, inputs) -> StageOutput:
     start = cam.settings()
     ctx.say(f"   tuning {TUNER} ({TUNER_STEPS} evaluations, {TUNER_FITNESS} in {TUNER_SPACE.upper()}) ...")
     res = tune(cam, regions, TuneConfig(TUNER, TUNER_FITNESS, TUNER_SPACE, TUNER_STEPS),
-               np.random.default_rng([ctx.robot.seed, 14, 10]))
-    ev = QualityEvaluator(ctx.robot.camera(1), regions, TUNER_FITNESS, TUNER_SPACE)
-    ctx.say("   reference optimum by global search (simulator only) ...")
-    ref = reference_optimum(ev, tuned_space(cam.controls()), np.random.default_rng([ctx.robot.seed, 14, 11]),
-                            maxiter=40)
-    quality, q_start = ev.settings_value(res.best_settings), ev.settings_value(start)
-    ref_value = max(ref.value, quality)  # a tuner may beat the global search: take the better
+               np.random.default_rng([ctx.robot.seed or 0, 14, 10]))
     plot_tune(res, d / "tune.png")
     settings = {**cam.settings(), **res.best_settings}
-    atomic_write_json(d / "tune.json", {"algorithm": res.algorithm, "evaluations": res.evaluations,
-                                        "fitness_history": res.fitness_history, "best_history": res.best_history,
-                                        "start_settings": start, "best_settings": res.best_settings,
-                                        "reference_settings": ref.settings, "reference_optimum": ref_value})
-    frac = quality / ref_value
+    record = {"algorithm": res.algorithm, "evaluations": res.evaluations, "fitness_history": res.fitness_history,
+              "best_history": res.best_history, "start_settings": start, "best_settings": res.best_settings}
     numbers = {"algorithm": res.algorithm, "evaluations": res.evaluations, "fitness": TUNER_FITNESS,
-               "space": TUNER_SPACE, "best_fitness": res.best_fitness, "quality": quality,
-               "quality_before": q_start, "reference_optimum": ref_value, "fraction_of_optimum": frac,
-               "fraction_before": q_start / ref_value, "camera_minutes": res.camera_seconds / 60.0,
+               "space": TUNER_SPACE, "best_fitness": res.best_fitness, "camera_minutes": res.camera_seconds / 60.0,
                "settings": settings, "plot": "camera-settings/tune.png"}
-    summary = (f"{res.algorithm} {res.evaluations} evaluations: {frac:.1%} of the reference optimum "
-               f"(start {q_start / ref_value:.1%}), {res.camera_seconds / 60:.1f} robot-minutes")
-    return StageOutput([CameraSettings(settings, res.algorithm, TUNER_FITNESS, TUNER_SPACE, "sim")], summary, numbers)
+    summary = f"{res.algorithm} {res.evaluations} evaluations: best {TUNER_FITNESS} {res.best_fitness:.1f}"
+    if ctx.sim:  # the reference optimum by a global search needs the simulated camera
+        from naokit.vision.adapters.sim_quality import QualityEvaluator, reference_optimum
+
+        ev = QualityEvaluator(ctx.robot.camera(1), regions, TUNER_FITNESS, TUNER_SPACE)
+        ctx.say("   reference optimum by global search (simulator only) ...")
+        ref = reference_optimum(ev, tuned_space(cam.controls()), np.random.default_rng([ctx.robot.seed, 14, 11]),
+                                maxiter=40)
+        quality, q_start = ev.settings_value(res.best_settings), ev.settings_value(start)
+        ref_value = max(ref.value, quality)  # a tuner may beat the global search: take the better
+        record.update(reference_settings=ref.settings, reference_optimum=ref_value)
+        frac = quality / ref_value
+        numbers.update(quality=quality, quality_before=q_start, reference_optimum=ref_value, fraction_of_optimum=frac,
+                       fraction_before=q_start / ref_value)
+        summary = (f"{res.algorithm} {res.evaluations} evaluations: {frac:.1%} of the reference optimum "
+                   f"(start {q_start / ref_value:.1%})")
+    atomic_write_json(d / "tune.json", record)
+    summary += f", {res.camera_seconds / 60:.1f} robot-minutes"
+    return StageOutput([CameraSettings(settings, res.algorithm, TUNER_FITNESS, TUNER_SPACE, ctx.robot.kind)],
+                       summary, numbers)
 
 
 # ---------------------------------------------------------------------------- camera-matrix
 def camera_matrix(ctx: DayContext, inputs) -> StageOutput:
-    if not ctx.sim:
-        ctx.robot.unsupported("taking the chessboard shots")
-    import cv2
+    """Field lines with the tuned camera settings (`naokit.day.camera_stage`)."""
+    from naokit.day.camera_stage import camera_matrix as run
 
-    from naokit.fileio import atomic_write_bytes
-    from naokit.vision.matrix import camera_matrix as cm
-    from naokit.vision.matrix.chessboard import draw_overlay
-
-    settings = inputs[CameraSettings].settings
-    d = ctx.folder("camera-matrix")
-    ctx.say("   shooting the chessboards with the tuned camera settings ...")
-    ss = ctx.robot.shoot(d / "shots", settings)
-    ctx.say(f"   calibrating (least squares) from {len(ss.shots)} shots ...")
-    res = cm.calibrate(ss, ("lsq",), np.random.default_rng([ctx.robot.seed, 14, 20]))
-    rep = res.reports[0]
-    problem = cm.CalibrationProblem(res.observations, res.names)
-    before = problem.predict(problem.offsets(np.zeros(len(res.names))))
-    after = problem.predict(rep.offsets)
-    overlays = []
-    for k, o in enumerate(res.observations):
-        img = cv2.imread(str(ss.image_path(o.shot)), cv2.IMREAD_COLOR)
-        ov = draw_overlay(img, o.detected, before[k], after[k],
-                          f"{o.shot.image}: {rep.before.per_shot[k]:.1f} px before, {rep.after.per_shot[k]:.3f} px after")
-        name = f"camera-matrix/overlay_{Path(o.shot.image).stem}.jpg"
-        ok, jpg = cv2.imencode(".jpg", cv2.resize(ov, (640, 480), interpolation=cv2.INTER_AREA),
-                               [cv2.IMWRITE_JPEG_QUALITY, 80])
-        atomic_write_bytes(ctx.root / name, jpg.tobytes())
-        overlays.append(name)
-    numbers: dict[str, Any] = {"solver": "lsq", "fitted": list(res.names), "shots_used": len(res.observations),
-                               "shots_skipped": res.skipped, "rms_px_before": rep.before.rms,
-                               "rms_px_after": rep.after.rms, "near_px_before": rep.before.near,
-                               "near_px_after": rep.after.near, "far_px_before": rep.before.far,
-                               "far_px_after": rep.after.far, "corner_noise_px": res.noise_px,
-                               "estimated_deg": {n: math.degrees(rep.offsets[n]) for n in res.names},
-                               "overlays": overlays, "notes": res.notes}
-    if res.true_offsets is not None:  # simulator: errors against the hidden truth
-        err = {n: math.degrees(rep.offsets[n] - res.true_offsets[n]) for n in res.names}
-        numbers["true_deg"] = {n: math.degrees(res.true_offsets[n]) for n in res.names}
-        numbers["offset_error_deg"] = err
-        numbers["max_offset_error_deg"] = max(abs(v) for v in err.values())
-        numbers["max_true_offset_deg"] = max(abs(v) for v in numbers["true_deg"].values())
-    summary = (f"least squares on {len(res.observations)} shots: {rep.before.rms:.1f} -> {rep.after.rms:.3f} px RMS"
-               + (f", worst offset error {numbers['max_offset_error_deg']:.3f} deg" if "max_offset_error_deg" in numbers else ""))
-    cal = CameraCalibration(dict(rep.offsets), list(res.names),
-                            {"solver": "lsq", "robot": ss.robot, "rms_px_before": rep.before.rms,
-                             "rms_px_after": rep.after.rms})
-    return StageOutput([cal], summary, numbers)
+    return run(ctx, inputs)
 
 
 # ---------------------------------------------------------------------------- legs
@@ -170,14 +134,15 @@ def _legs_real(ctx: DayContext) -> StageOutput:
     from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
 
     d = ctx.folder("legs")
-    tpl = Template(ctx.robot.robot, template_posture().angles, load_config())
     ctx.say("   the robot must stand in the calibration template (feet strapped, torso clamped) ...")
     state = d / "state.json"
     resume = CalibrationState.load(state) if state.exists() else None
     if resume is not None and resume.finished:
         resume = None
-    initial = sensor_method(tpl) if resume is None else None
-    res = current_method(tpl, state=resume, initial=initial, state_file=state)
+    with ctx.robot.connect("hold") as port:
+        tpl = Template(port, template_posture().angles, load_config())
+        initial = sensor_method(tpl) if resume is None else None
+        res = current_method(tpl, state=resume, initial=initial, state_file=state)
     off = np.zeros(len(JOINT_NAMES))
     for j, v in res.offsets.items():
         off[JOINT_INDEX[j]] = v
@@ -204,16 +169,17 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
             ctx.say(f"   round {p.round + 1} {p.joint:<13} range +-{math.degrees(p.range):.2f} deg, "
                     f"sim {p.sim_time:.0f} s")
 
-    ctx.say(f"   {LEGS_METHOD} method, {LEGS_FIXTURE} fixture, warm start from the {LEGS_INIT} method ...")
+    ctx.say(f"   {LEGS_METHOD} method, {LEGS_FIXTURE} fixture, warm start from the {LEGS_INIT} method, then the "
+            f"pitch joints again in the template with the knees bent {LEGS_SECOND_KNEE_DEG:.0f} deg ...")
     res = calibrate_sim(LEGS_METHOD, faults, seed=ctx.robot.seed, fixture=LEGS_FIXTURE, init=LEGS_INIT,
-                        state_file=d / "state.json", resume=True, progress=progress)
+                        state_file=d / "state.json", resume=True, progress=progress,
+                        second_knee=math.radians(LEGS_SECOND_KNEE_DEG))
     plot_sweeps(res.sweeps, d / "currents.png")
     atomic_write_json(d / "sweeps.json", [s.__dict__ for s in res.sweeps])
     factory_all = math.degrees(rms_error(dict.fromkeys(LEG_MOTORS, 0.0), res.true, LEG_MOTORS))
-    # The template (standStraight geometry) cannot see each leg's knee-bend pattern (hip -a,
-    # knee +2a, ankle -a: a first-order free motion of the straight closed chain, see
-    # `naokit legs observability`); the estimate keeps the warm start's value along it.
-    # Report how much of the remaining error lies along these two directions.
+    # The straight template cannot see each leg's knee-bend pattern (hip -a, knee +2a, ankle -a:
+    # a first-order free motion of the straight closed chain, `naokit legs observability`); the
+    # second posture (knees bent) strains it. Report how much error remains along it.
     err = {j: math.degrees(res.estimated[j] - res.true[j]) for j in LEG_MOTORS}
     knee_bend = {}
     for side in "LR":
@@ -222,47 +188,66 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
     rest = sum(v * v for v in err.values()) - sum(v * v for v in knee_bend.values())
     rms_rest = math.sqrt(max(rest, 0.0) / len(LEG_MOTORS))
     numbers = {"method": LEGS_METHOD, "fixture": LEGS_FIXTURE, "init": LEGS_INIT,
-               "rms_all_deg": res.rms_all_deg, "rms_observable_deg": res.rms_error_deg,
-               "observable_joints": res.observable_joints, "factory_rms_all_deg": factory_all,
+               "second_posture_knee_deg": LEGS_SECOND_KNEE_DEG,
+               "rms_all_deg": res.rms_all_deg, "factory_rms_all_deg": factory_all,
+               "max_error_deg": max(abs(v) for v in err.values()),
                "estimated_deg": {j: math.degrees(v) for j, v in res.estimated.items()},
                "true_deg": {j: math.degrees(v) for j, v in res.true.items()},
                "knee_bend_error_deg": knee_bend, "rms_all_without_knee_bend_deg": rms_rest,
                "sim_seconds": res.sim_seconds, "evaluations": res.evaluations, "resumed": res.resumed,
                "plot": "legs/currents.png"}
-    summary = (f"RMS offset error over all 11 joints {res.rms_all_deg:.2f} deg (factory {factory_all:.2f} deg); "
-               f"{len(res.observable_joints)} observable joints {res.rms_error_deg:.2f} deg; not observable in the "
-               f"template: the knee-bend pattern of each leg (error along it L {knee_bend['L']:+.2f}, "
-               f"R {knee_bend['R']:+.2f} deg)")
+    summary = (f"RMS offset error over all 11 joints {res.rms_all_deg:.2f} deg (factory {factory_all:.2f} deg), "
+               f"worst {numbers['max_error_deg']:.2f} deg; error along the knee-bend pattern "
+               f"L {knee_bend['L']:+.2f}, R {knee_bend['R']:+.2f} deg")
     cal = JointCalibration(calibration_of(res), comment=f"naokit day: legs {LEGS_METHOD} / {LEGS_FIXTURE}")
     return StageOutput([cal], summary, numbers)
 
 
 # ---------------------------------------------------------------------------- walk-check
+def _spread(values: list[float]) -> dict[str, float]:
+    a = np.abs(np.asarray(values, dtype=float))
+    if a.size == 0:
+        return {}
+    return {"mean": float(a.mean()), "std": float(a.std(ddof=1)) if a.size > 1 else 0.0,
+            "min": float(a.min()), "max": float(a.max()), "median": float(np.median(a))}
+
+
 def walk_check(ctx: DayContext, inputs) -> StageOutput:
-    if not ctx.sim:
-        ctx.robot.unsupported("the walk check (measured end points)")
     cal = inputs[JointCalibration].calibration
     d = ctx.folder("walk-check")
+    runs_per_case = WALK_RUNS if ctx.sim else WALK_RUNS_REAL
     cases = {}
     for name, c in (("before", None), ("after", cal)):
-        ctx.say(f"   {WALK_RUNS} straight walks of {WALK_DISTANCE_MM / 1000:.1f} m at {WALK_SPEED_MM_S:.0f} mm/s, "
+        ctx.say(f"   {runs_per_case} straight walks of {WALK_DISTANCE_MM / 1000:.1f} m at {WALK_SPEED_MM_S:.0f} mm/s, "
                 f"{'without' if c is None else 'with the given'} leg calibration ...")
-        r = ctx.robot.walk(c, WALK_RUNS, WALK_DISTANCE_MM, WALK_SPEED_MM_S, d)
-        runs = []
-        for run in r.runs:
-            j = run.to_json()
-            j["path_mm"] = run.path_mm
-            runs.append(j)
-        cases[name] = {"mean_abs_deviation_deg_per_mm": r.mean_abs_deviation_deg_per_mm, "falls": r.falls,
-                       "odometry": r.odometry, "runs": runs}
+        if ctx.sim:
+            r = ctx.robot.walk(c, runs_per_case, WALK_DISTANCE_MM, WALK_SPEED_MM_S, d)
+            runs = []
+            for run in r.runs:
+                j = run.to_json()
+                j["path_mm"] = run.path_mm
+                runs.append(j)
+            cases[name] = {"mean_abs_deviation_deg_per_mm": r.mean_abs_deviation_deg_per_mm, "falls": r.falls,
+                           "odometry": r.odometry, "runs": runs}
+        else:  # end points measured by a person (or the simulator behind serve-lola with --sim-truth)
+            runs = ctx.robot.walk(c, runs_per_case, WALK_DISTANCE_MM, WALK_SPEED_MM_S, name, ctx.say)
+            ok = [abs(r["deviation_deg_per_mm"]) for r in runs if not r["fell"]]
+            cases[name] = {"mean_abs_deviation_deg_per_mm": float(np.mean(ok)) if ok else math.nan,
+                           "falls": sum(1 for r in runs if r["fell"]), "runs": runs}
+        cases[name]["spread_deg_per_mm"] = _spread([r["deviation_deg_per_mm"] for r in cases[name]["runs"]
+                                                    if not r["fell"]])
     before, after = (cases[k]["mean_abs_deviation_deg_per_mm"] for k in ("before", "after"))
-    report = {"speed_mm_s": WALK_SPEED_MM_S, "distance_mm": WALK_DISTANCE_MM, "runs_per_case": WALK_RUNS,
+    report = {"speed_mm_s": WALK_SPEED_MM_S, "distance_mm": WALK_DISTANCE_MM, "runs_per_case": runs_per_case,
               "cases": cases}
+    sb, sa = cases["before"]["spread_deg_per_mm"], cases["after"]["spread_deg_per_mm"]
     numbers = {"deviation_before_deg_per_mm": before, "deviation_after_deg_per_mm": after,
+               "deviation_before_std_deg_per_mm": sb.get("std"), "deviation_after_std_deg_per_mm": sa.get("std"),
+               "deviation_after_max_deg_per_mm": sa.get("max"),
                "falls_before": cases["before"]["falls"], "falls_after": cases["after"]["falls"],
-               "runs_per_case": WALK_RUNS, "distance_mm": WALK_DISTANCE_MM, "speed_mm_s": WALK_SPEED_MM_S}
-    summary = (f"straight-walk deviation {before:.4f} -> {after:.4f} deg/mm "
-               f"(falls {cases['before']['falls']} -> {cases['after']['falls']} of {WALK_RUNS})")
+               "runs_per_case": runs_per_case, "distance_mm": WALK_DISTANCE_MM, "speed_mm_s": WALK_SPEED_MM_S}
+    summary = (f"straight-walk deviation {before:.4f} -> {after:.4f} deg/mm mean |dev| over {runs_per_case} runs "
+               f"(after: std {sa.get('std', math.nan):.4f}, worst {sa.get('max', math.nan):.4f}; "
+               f"falls {cases['before']['falls']} -> {cases['after']['falls']})")
     return StageOutput([WalkReport(report)], summary, numbers)
 
 
@@ -285,7 +270,7 @@ def _robot_name(ctx: DayContext) -> str:
 STAGES: tuple[Stage, ...] = (
     Stage("camera-settings", "tune the camera settings for the venue's light (report 3.1)",
           (), (CameraSettings,), camera_settings),
-    Stage("camera-matrix", "calibrate the camera matrix from chessboard shots (report 3.2)",
+    Stage("camera-matrix", "calibrate the camera matrix from field lines (report 3.2)",
           (CameraSettings,), (CameraCalibration,), camera_matrix),
     Stage("legs", "calibrate the leg joint offsets in the template (report 4.3)",
           (), (JointCalibration,), legs),

@@ -271,9 +271,7 @@ class LolaSimServer:
                 ready, _, _ = select.select(rl, [], [], min(until - now, 0.05))
             except (OSError, ValueError):
                 return
-            if self._listener in ready:
-                self._accept()
-            if self._client is not None and self._client in ready:
+            if self._client is not None and self._client in ready:  # first: notices a client that left
                 n_before = len(self._pending)
                 self._read_client()
                 if len(self._pending) > n_before:
@@ -282,7 +280,11 @@ class LolaSimServer:
                     else:
                         self.stats.late_answers += 1
                     if stop_on_answer:
+                        if self._listener in ready:
+                            self._accept()
                         return
+            if self._listener in ready:  # then a new client (refused while another is connected)
+                self._accept()
 
     def _send_packet(self) -> None:
         if self._client is None:

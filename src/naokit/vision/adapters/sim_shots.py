@@ -146,6 +146,9 @@ def _torso_from_feet(q: np.ndarray, roll: float, pitch: float) -> tuple[float, f
     return float(-mid[2]), float(-mid[0]), float(-mid[1])
 
 
+torso_from_feet = _torso_from_feet  # public: the real robot's shot recorder (naokit.day.real_robot) uses it too
+
+
 def shoot_lines(out_dir: str | Path, seed: int, config: LineShootConfig | None = None,
                 faults=None, robot_name: str | None = None) -> tuple[ShotSet, dict]:
     """Render a field-line shot set (see the module docstring). Returns the set and the truth."""

@@ -1,0 +1,70 @@
+"""The second calibration posture (naokit.sim.bent_template): the torso-clamped template with the
+knees bent, where an encoder error along a leg's knee-bend pattern (hip -a, knee +2a, ankle -a)
+strains the chain - in the straight template it does not (the straight leg's singularity).
+
+Truth: injected encoder offsets along that pattern; the MuJoCo motor torques must respond to them
+in the bent template and (nearly) not in the straight one."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from naokit.calibrate.procedures import LEG_MOTOR_IDX
+from naokit.errors import InputError
+from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
+from naokit.sim import Faults
+from naokit.sim.bent_template import bent_posture, bent_template_robot
+
+KNEE = math.radians(60.0)
+
+
+def _knee_bend(a: float) -> Faults:
+    off = np.zeros(len(JOINT_NAMES))
+    for j, w in (("LHipPitch", -1.0), ("LKneePitch", 2.0), ("LAnklePitch", -1.0)):
+        off[JOINT_INDEX[j]] = w * a
+    return Faults(off)
+
+
+def _leg_torques(robot, posture) -> np.ndarray:
+    robot.command(posture.angles, posture.stiffness)
+    robot.step(80)
+    acc = np.zeros(len(JOINT_NAMES))
+    for _ in range(20):
+        robot.step(1)
+        acc += robot.motor_torques()
+    return (acc / 20)[LEG_MOTOR_IDX]
+
+
+def test_the_bent_template_holds_the_bent_posture_with_loaded_feet():
+    robot = bent_template_robot(Faults.none(), 0, KNEE)
+    p = bent_posture(KNEE)
+    robot.command(p.angles, p.stiffness)
+    robot.step(100)
+    q = robot.joint_angles()
+    for j in ("LHipPitch", "LKneePitch", "LAnklePitch", "RKneePitch"):
+        assert q[JOINT_INDEX[j]] == pytest.approx(p.angles[JOINT_INDEX[j]], abs=math.radians(0.3))
+    assert q[JOINT_INDEX["LKneePitch"]] == pytest.approx(KNEE, abs=math.radians(0.3))
+    f = robot.fsr()
+    assert min(float(np.sum(f.left)), float(np.sum(f.right))) > 1.0  # soles rest on the floor
+
+
+def test_a_knee_bend_error_strains_the_bent_template_but_not_the_straight_one():
+    from naokit.calibrate.run import make_template_robot, template_posture
+
+    a = math.radians(0.5)
+    straight, bent = template_posture(), bent_posture(KNEE)
+    d_straight = _leg_torques(make_template_robot(_knee_bend(a), 0, "torso"), straight) - \
+        _leg_torques(make_template_robot(Faults.none(), 0, "torso"), straight)
+    d_bent = _leg_torques(bent_template_robot(_knee_bend(a), 0, KNEE), bent) - \
+        _leg_torques(bent_template_robot(Faults.none(), 0, KNEE), bent)
+    # the same injected error: the bent chain answers with several times the torque
+    assert np.linalg.norm(d_bent) > 5.0 * np.linalg.norm(d_straight)
+    assert np.linalg.norm(d_bent) > 0.05  # [N m] far above the measurement noise of the averaged torque
+
+
+def test_knee_bend_out_of_range_is_refused():
+    with pytest.raises(InputError, match="knee bend"):
+        bent_template_robot(Faults.none(), 0, math.radians(120.0))
