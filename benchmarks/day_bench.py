@@ -3,7 +3,13 @@
 >= 95 % of the reference optimum, camera offsets <= 0.1 deg, leg offsets <= 0.25 deg RMS over all
 11, straight-walk deviation after <= 0.002 deg/mm and below before).
 
-    nice .venv/bin/python benchmarks/day_bench.py [--seeds 1 2] [--json]
+    nice .venv/bin/python benchmarks/day_bench.py [--seeds 1 2 3] [--json]
+
+Robot seeds 1-3 are held out: no setting of the day (tuner budget, line parameter set, legs
+second posture, walk runs) was chosen on them. The walk column gives the mean absolute deviation
+over the day's runs per case and, after the calibration, its run-to-run standard deviation and
+worst run. The last row is the total wall time of all days (the machine is shared and loaded:
+wall times are not comparable between runs; CPU seconds are given beside).
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ from naokit.benchmark import run_script
 
 
 def _options(ap) -> None:
-    ap.add_argument("--seeds", type=cc.seed, nargs="+", default=[1], help="robot seeds (default: 1)")
+    ap.add_argument("--seeds", type=cc.seed, nargs="+", default=[1, 2, 3], help="robot seeds (default: 1 2 3)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="the simulated robot's realism (default: realistic, the day's default)")
 
@@ -50,18 +56,26 @@ def run(args, progress) -> dict:
         day["seed"], day["bench_wall_seconds"] = seed, round(wall, 1)
         days.append(day)
         cs, cm, legs, walk = (_stage(day, n) for n in ("camera-settings", "camera-matrix", "legs", "walk-check"))
-        rows.append([seed, _fmt(day.get("wall_seconds"), ".0f"),
+        rows.append([seed, _fmt(day.get("wall_seconds"), ".0f"), _fmt(day.get("cpu_seconds"), ".0f"),
                      _fmt(100 * cs["fraction_of_optimum"], ".1f") + " %" if "fraction_of_optimum" in cs else "-",
                      _fmt(cm.get("max_offset_error_deg"), ".3f"), _fmt(legs.get("rms_all_deg"), ".2f"),
-                     f"{_fmt(walk.get('deviation_before_deg_per_mm'), '.4f')} -> {_fmt(walk.get('deviation_after_deg_per_mm'), '.4f')}",
+                     _fmt(legs.get("max_error_deg"), ".2f"),
+                     f"{_fmt(walk.get('deviation_before_deg_per_mm'), '.4f')} -> {_fmt(walk.get('deviation_after_deg_per_mm'), '.4f')}"
+                     f" (std {_fmt(walk.get('deviation_after_std_deg_per_mm'), '.4f')}, worst "
+                     f"{_fmt(walk.get('deviation_after_max_deg_per_mm'), '.4f')}; {walk.get('runs_per_case', '-')} runs)",
                      ", ".join(f"{s.get('name')}: {s.get('status')}" for s in day.get("stages", []) if s.get("status") != "ok")
                      or ("all ok" if day.get("stages") else day.get("error", "failed"))])
+    walls = [d.get("wall_seconds") for d in days if isinstance(d.get("wall_seconds"), int | float)]
+    cpus = [d.get("cpu_seconds") for d in days if isinstance(d.get("cpu_seconds"), int | float)]
+    rows.append(["all", _fmt(sum(walls), ".0f"), _fmt(sum(cpus), ".0f"), "", "", "", "", "", f"{len(days)} days"])
     table = {"name": "day", "title": f"The calibration day on simulated robots (realism {args.realism}; targets: "
              ">= 95 %, <= 0.1 deg, <= 0.25 deg RMS over all 11, <= 0.002 deg/mm)",
-             "columns": ["robot seed", "wall [s]", "camera settings: of optimum", "camera offsets: worst error [deg]",
-                         "leg offsets: RMS all 11 [deg]", "walk deviation before -> after [deg/mm]", "stages"],
+             "columns": ["robot seed", "wall [s]", "CPU [s]", "camera settings: of optimum",
+                         "camera offsets: worst error [deg]", "leg offsets: RMS all 11 [deg]",
+                         "leg offsets: worst [deg]", "walk deviation before -> after [deg/mm]", "stages"],
              "rows": rows}
-    return {"seeds": list(args.seeds), "realism": args.realism, "days": days, "tables": [table]}
+    return {"seeds": list(args.seeds), "scene_set": "simulated robots (hidden factory errors from the seed), held out",
+            "realism": args.realism, "days": days, "tables": [table]}
 
 
 def _text(res: dict) -> str:

@@ -12,7 +12,10 @@ the end (`--json`: the whole result as one JSON object, with the table under "ta
 
 Every calibration is judged over ALL 11 leg motors and, beside that, over the joints its fixture
 makes observable (`naokit legs observability`: 1 with the feet strapped, 5 with the torso clamped);
-no method is told which joints are faulty.
+no method is told which joints are faulty. `+bent` adds the second posture (the torso template
+with the knees bent 60 deg, `naokit.sim.bent_template`), where the two knee-bend patterns are
+swept as a whole with matched currents; `+straight` is its equal-information control: exactly
+the same sweeps (same measurements and robot time) in the straight template.
 """
 
 from __future__ import annotations
@@ -39,6 +42,11 @@ VARIANTS = [  # (name, method, fixture, gyro[, init])
     ("currents/torso", "currents", "torso", False),
     ("summed/torso", "summed", "torso", False),
     ("sensors>currents/torso", "currents", "torso", False, "sensors"),
+    # the second posture (the day's default): the knee-bend patterns swept in the bent-knee template
+    ("sensors>currents/torso+bent", "currents", "torso", False, "sensors", 60.0),
+    # its equal-information control: the same pattern sweeps (same measurements, same robot time)
+    # in the straight template
+    ("sensors>currents/torso+straight", "currents", "torso", False, "sensors", 0.0),
 ]
 
 
@@ -73,11 +81,13 @@ def one_robot(seed: int, sigma_deg: float, walks: int, distance_mm: float, speed
     dev, falls = walk(None)
     rows.append({"variant": "factory", "rms_all_deg": math.degrees(rms_error({j: 0.0 for j in LEG_MOTORS}, truth, LEG_MOTORS)),
                  "rms_observable_deg": None, "sim_s": 0.0, "wall_s": 0.0, "dev": dev, "falls": falls})
-    for name, method, fixture, gyro, *init in VARIANTS:
+    for name, method, fixture, gyro, *extra in VARIANTS:
         if name not in variants:
             continue
+        init = extra[0] if extra else "zero"
+        second = math.radians(extra[1]) if len(extra) > 1 else None
         try:
-            r = calibrate_sim(method, faults, seed=seed, fixture=fixture, gyro=gyro, init=(init or ["zero"])[0])
+            r = calibrate_sim(method, faults, seed=seed, fixture=fixture, gyro=gyro, init=init, second_knee=second)
         except SafetyStop as exc:  # e.g. a joint reached 80 degC: the report's abort, recorded as such
             rows.append({"variant": name, "safety_stop": str(exc)})
             continue
@@ -124,7 +134,10 @@ LABELS = {"factory": "factory (none)", "sensors/feet": "sensors / feet (4.3.3.1)
           "currents/feet": "currents / feet (4.3.3.2, the report's)", "currents/feet+gyro": "currents / feet + gyro",
           "summed/feet": "summed / feet (RoboCup 2012)", "matched/feet+gyro": "matched / feet + gyro (naokit)",
           "sensors/torso": "sensors / torso", "currents/torso": "currents / torso", "summed/torso": "summed / torso",
-          "sensors>currents/torso": "sensors > currents / torso (default)", "perfect": "perfect (the injected offsets)"}
+          "sensors>currents/torso": "sensors > currents / torso",
+          "sensors>currents/torso+bent": "sensors > currents / torso + knee-bend sweeps, knees bent 60 deg (default)",
+          "sensors>currents/torso+straight": "sensors > currents / torso + the same sweeps, legs straight (control)",
+          "perfect": "perfect (the injected offsets)"}
 OBSERVABLE = {"feet": 1, "torso": 5}  # observable joints per fixture (naokit legs observability)
 
 
@@ -138,6 +151,8 @@ def result_table(summary: list[dict], meta: dict, robots: int) -> dict:
         v = s["variant"]
         fixture = v.split("/")[-1].split("+")[0] if "/" in v else None
         obs = "-" if fixture is None else f"{OBSERVABLE.get(fixture, '?')} of 11"
+        if v.endswith("+bent"):
+            obs = "11 of 11 (second posture)"
         if not s.get("robots"):
             rows.append([LABELS.get(v, v), 0, None, None, None, None, obs, f"{s['safety_stops']} of {s['safety_stops']}"])
             continue

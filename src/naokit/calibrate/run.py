@@ -127,8 +127,9 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
     """`robot`: drive this `Robot` port instead of a new simulated one (e.g. a LoLA robot,
     `naokit.robot.lola_tasks`); `faults` None = the true offsets are unknown (NaN errors).
     `second_knee` [rad]: after the template, the current method again on the pitch joints in the
-    bent-knee template (`SECOND_ORDER`, +-`SECOND_RANGE_DEG` around the first result); its state
-    file is `state_file` with the suffix `.second.json`. The fixture must be `torso`."""
+    bent-knee template (`SECOND_MODE`, see above; `second_knee` 0 = the same sweeps in the straight
+    template, the equal-information control); its state file is `state_file` with the suffix
+    `.second.json`. The fixture must be `torso`."""
     if method not in METHODS:
         raise InputError(f"--method: expected one of {', '.join(METHODS)}, got {method!r}")
     cfg = config or load_config()
@@ -189,8 +190,15 @@ def second_posture(faults, seed: int, start: dict[str, float], config: Calibrati
         cfg = replace(config, range=math.radians(SECOND_PATTERN_RANGE_DEG), average_s=SECOND_PATTERN_AVERAGE_S)
     else:
         cfg = replace(config, order=list(SECOND_ORDER), range=math.radians(SECOND_RANGE_DEG))
-    robot = bent_template_robot(faults, seed, knee)
-    tpl = Template(robot, bent_posture(knee).angles, cfg)
+    if knee == 0.0:  # the equal-information control: the same sweeps in the straight template
+        def make(f, s):
+            return make_template_robot(f, s, "torso")
+        posture = template_posture().angles
+    else:
+        def make(f, s):
+            return bent_template_robot(f, s, knee)
+        posture = bent_posture(knee).angles
+    tpl = Template(make(faults, seed), posture, cfg)
     sf = None if state_file is None else Path(state_file).with_suffix(".second.json")
     state = None
     if resume and sf is not None and sf.exists():
@@ -199,7 +207,7 @@ def second_posture(faults, seed: int, start: dict[str, float], config: Calibrati
     # matched: with the knees bent the legs' own weight loads the knees and hips, so the least
     # current is not at the true offset; the currents are matched to those of a calibrated
     # robot in the same template (the model's expectation, as `expected_currents`)
-    ref = Template(bent_template_robot(Faults.none(), 1000, knee), bent_posture(knee).angles, cfg)
+    ref = Template(make(Faults.none(), 1000), posture, cfg)
     ref.apply({})
     ref.hold(1.0)
     expected = ref.mean_currents(2.0)

@@ -13,7 +13,7 @@
 Each stage uses naokit's best method by default (the report's variants stay available in the
 area commands): camera settings by the low-budget tuner (100 evaluations, f1 in YUV), the camera
 matrix from field lines (head sweep at the calibration pose, images taken with the tuned
-settings: `naokit camera calibrate --method lines`), the legs by
+settings: `naokit camera calibrate SHOTS --method lines`), the legs by
 the current method in the torso fixture warm-started from the sensor method, the walk check by
 straight walks across the field before and after applying the given leg calibration.
 """
@@ -170,7 +170,7 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
                     f"sim {p.sim_time:.0f} s")
 
     ctx.say(f"   {LEGS_METHOD} method, {LEGS_FIXTURE} fixture, warm start from the {LEGS_INIT} method, then the "
-            f"pitch joints again in the template with the knees bent {LEGS_SECOND_KNEE_DEG:.0f} deg ...")
+            f"knee-bend patterns in the template with the knees bent {LEGS_SECOND_KNEE_DEG:.0f} deg ...")
     res = calibrate_sim(LEGS_METHOD, faults, seed=ctx.robot.seed, fixture=LEGS_FIXTURE, init=LEGS_INIT,
                         state_file=d / "state.json", resume=True, progress=progress,
                         second_knee=math.radians(LEGS_SECOND_KNEE_DEG))
