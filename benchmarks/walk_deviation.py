@@ -1,19 +1,30 @@
-"""Walking-engine benchmark 'deviation'; see naokit.walk.bench.bench_deviation.
+"""Walking-engine benchmark 'deviation'; see naokit.walk.bench.bench_deviation. The walks go
+on the executor (`--workers N`, `--ray [ADDRESS]`, see docs/scale-out.md); the simulated robot
+is `--realism realistic` unless told otherwise.
 
-Run: nice .venv/bin/python benchmarks/walk_deviation.py [--json] [options]
+Run: nice .venv/bin/python benchmarks/walk_deviation.py [--json] [--workers N] [options]
 """
 
 from naokit import cli_common as cc
 from naokit.benchmark import run_script
-from naokit.walk.bench import bench_deviation, format_table
+from naokit.executor import add_executor_options
+from naokit.sim.realism import add_arguments, context_from_args
+from naokit.walk.bench import bench_deviation, format_table, run_on_executor
 
 
 def options(ap) -> None:
     ap.add_argument("--runs", type=cc.positive_int(10000), default=10)
     ap.add_argument("--speed", type=cc.positive_float("mm/s", 1000), default=150.0, help="[mm/s]")
     ap.add_argument("--distance", type=cc.positive_float("mm", 100000), default=2000.0, help="[mm]")
+    add_executor_options(ap)
+    add_arguments(ap, default="realistic")
+
+
+def run(a, progress) -> dict:
+    with context_from_args(a):
+        return run_on_executor(a, a.runs, lambda ex: bench_deviation(
+            a.runs, a.speed, a.distance, a.seed, progress=progress, executor=ex))
 
 
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, options, lambda a, progress: bench_deviation(
-        a.runs, a.speed, a.distance, a.seed, progress=progress), format_table))
+    raise SystemExit(run_script(__doc__, options, run, format_table))

@@ -36,20 +36,48 @@ def _machine() -> str:
     return f"{platform.machine()} {platform.python_implementation()} {platform.python_version()}"
 
 
-def bench_falls(runs: int = 20, seconds: float = 30.0, seed: int = 1, cases=None, progress=None) -> dict:
+def _falls_run(vx, vy, vt, seconds, seed) -> tuple[bool, float, float]:
+    """One falls run (a job for naokit.executor): (fell, speed error [%], compute fraction)."""
     from naokit.walk.run import walk_with_request
 
+    r = walk_with_request(vx, vy, vt, seconds, offsets="zero", seed=seed)
+    return bool(r.fell), float(r.speed_error_pct), float(r.compute_median_ms / r.cycle_ms)
+
+
+def _sweep(jobs, executor, what: str) -> list:
+    """Run executor jobs (each carrying the driver's simulator realism); a failed job is an error."""
+    from naokit.executor import Job, run_jobs
+    from naokit.walk import simio
+
+    realism = simio.current_realism()
+    wrapped = [Job(j.key, simio.call_in_realism, (realism, j.fn, *j.args), j.kwargs, j.seed) for j in jobs]
+    sweep = run_jobs(wrapped, executor, close=False)
+    if sweep.failures:
+        f = sweep.failures[0]
+        raise RuntimeError(f"{what} {f['key']} (seed {f['seed']}) failed: {f['error']}")
+    return sweep.results
+
+
+def bench_falls(runs: int = 20, seconds: float = 30.0, seed: int = 1, cases=None, progress=None,
+                executor=None) -> dict:
+    """`executor` (naokit.executor, default serial) runs the independent runs (robot seeds
+    1000 x seed + i, i = 0..runs-1, the same in every case)."""
+    from naokit.executor import Job
+
+    cases = list(cases or FALL_CASES)
+    jobs = [Job(f"{name}/{i}", _falls_run, (vx, vy, vt, seconds, seed * 1000 + i), seed=seed * 1000 + i)
+            for name, vx, vy, vt in cases for i in range(runs)]
+    results = _sweep(jobs, executor, "falls run")
     rows = []
-    for name, vx, vy, vt in (cases or FALL_CASES):
+    for c, (name, _vx, _vy, _vt) in enumerate(cases):
         falls, errs, comp = 0, [], []
-        for i in range(runs):
-            r = walk_with_request(vx, vy, vt, seconds, offsets="zero", seed=seed * 1000 + i)
-            falls += r.fell
-            if not r.fell:
-                errs.append(r.speed_error_pct)
-            comp.append(r.compute_median_ms / r.cycle_ms)
+        for i, (fell, err, frac) in enumerate(results[c * runs:(c + 1) * runs]):
+            falls += fell
+            if not fell:
+                errs.append(err)
+            comp.append(frac)
             if progress:
-                progress(f"{name} run {i + 1}/{runs}: fell={r.fell} speed error {r.speed_error_pct:+.1f} %")
+                progress(f"{name} run {i + 1}/{runs}: fell={fell} speed error {err:+.1f} %")
         e = np.asarray(errs)
         rows.append({"case": name, "runs": runs, "seconds": seconds, "falls": falls,
                      "speed_error_pct_mean": float(e.mean()) if len(e) else None,
@@ -57,7 +85,7 @@ def bench_falls(runs: int = 20, seconds: float = 30.0, seed: int = 1, cases=None
                      "compute_fraction_median": float(np.median(comp)),
                      "no_fall": falls == 0, "speed_within_10pct": bool(len(e) and np.abs(e).max() <= 10.0)})
     return {"benchmark": "falls", "target": "no fall in 20 runs of 30 s per case; achieved speed within 10 %",
-            "rows": rows, "machine": _machine()}
+            "rows": rows, "machine": _machine(), "seeds": f"robot seeds {seed * 1000}..{seed * 1000 + runs - 1}"}
 
 
 def _push_trial(speed, t, params, force_n, duration_s, direction, seed) -> bool:
@@ -77,7 +105,7 @@ def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1,
     variants = (("tilt compensation + step adjustment (default)", True, True),
                 ("tilt compensation only", True, False),
                 ("ankle gyro feedback only (reference)", False, False))
-    from naokit.executor import Job, run_jobs
+    from naokit.executor import Job
 
     for label, tilt_comp, step_adj in variants:
         p = WalkParams()
@@ -85,12 +113,9 @@ def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1,
         p.balance.swingTiltCompensation = tilt_comp
         jobs = [Job(f"{label}/{k}", _push_trial, (speed, t, p, force_n, duration_s, d, s), seed=s)
                 for k, (t, d, s) in enumerate(plan)]
-        sweep = run_jobs(jobs, executor, close=False)
-        if sweep.failures:
-            raise RuntimeError(f"push trial {sweep.failures[0]['key']} (seed {sweep.failures[0]['seed']}) failed: "
-                               f"{sweep.failures[0]['error']}")
+        results = _sweep(jobs, executor, "push trial")
         survived = 0
-        for k, ((_t, d, _s), fell) in enumerate(zip(plan, sweep.results, strict=True)):
+        for k, ((_t, d, _s), fell) in enumerate(zip(plan, results, strict=True)):
             survived += not fell
             if progress:
                 progress(f"{label} trial {k + 1}/{trials}: {'from the right' if d > 0 else 'from the left'} fell={fell}")
@@ -101,13 +126,14 @@ def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1,
 
 
 def bench_deviation(runs: int = 10, speed_mm_s: float = 150.0, distance_mm: float = 2000.0, seed: int = 1,
-                    progress=None) -> dict:
+                    progress=None, executor=None) -> dict:
     from naokit.walk.evaluation import evaluate_straight_walk
 
     rows = []
     for offsets in ("zero", "factory"):
         res = evaluate_straight_walk(speed_mm_s, distance_mm, runs, offsets, None, seed,
-                                     progress=(lambda i, n, r, o=offsets: progress(f"{o} run {i}/{n}: {r.deviation_deg_per_mm:+.5f} deg/mm")) if progress else None)
+                                     progress=(lambda i, n, r, o=offsets: progress(f"{o} run {i}/{n}: {r.deviation_deg_per_mm:+.5f} deg/mm")) if progress else None,
+                                     executor=executor)
         rows.append({"case": f"{offsets} offsets", "runs": runs, "falls": res.falls,
                      "mean_abs_deviation_deg_per_mm": res.mean_abs_deviation_deg_per_mm,
                      "deviations_deg_per_mm": [r.deviation_deg_per_mm for r in res.runs]})
@@ -117,13 +143,13 @@ def bench_deviation(runs: int = 10, speed_mm_s: float = 150.0, distance_mm: floa
 
 
 def bench_odometry(runs: int = 5, distance_mm: float = 3000.0, speed_mm_s: float = 150.0, seed: int = 1,
-                   progress=None) -> dict:
+                   progress=None, executor=None) -> dict:
     from naokit.walk.evaluation import evaluate_straight_walk
 
     rows = []
     for offsets in ("zero", "factory"):
         res = evaluate_straight_walk(speed_mm_s, distance_mm, runs, offsets, None, seed, start_mm=(-3500.0, 2000.0),
-                                     heading=0.0)
+                                     heading=0.0, executor=executor)
         ok = [r for r in res.runs if not r.fell]
         d = [r.odometry_distance_error_pct for r in ok]
         h = [abs(r.odometry_heading_error_deg) for r in ok]
@@ -170,6 +196,21 @@ def bench_compute(seconds: float = 20.0, seed: int = 1) -> dict:
     del ik_module
     return {"benchmark": "compute", "target": "median <= 10 % of the control cycle", "rows": rows,
             "machine": _machine()}
+
+
+def run_on_executor(args, n_jobs: int, call) -> dict:
+    """`call(executor)` on the executor the CLI options ask for (`--workers N`, `--ray`); the
+    result gains `"executor": {"kind", "workers"}` and `"wall_seconds"`."""
+    from naokit.executor import executor_from_args
+
+    executor = executor_from_args(args, n_jobs)
+    t0 = time.perf_counter()
+    try:
+        res = call(executor)
+    finally:
+        executor.close()
+    return res | {"executor": {"kind": executor.kind, "workers": executor.workers},
+                  "wall_seconds": round(time.perf_counter() - t0, 3)}
 
 
 BENCHMARKS = {"falls": bench_falls, "push": bench_push, "deviation": bench_deviation,

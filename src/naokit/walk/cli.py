@@ -79,6 +79,9 @@ def register(sub) -> None:
     b.add_argument("--seed", type=cc.seed, default=1)
     b.add_argument("--json", action="store_true", help="print one JSON object")
     add_realism_args(b, default="realistic")
+    from naokit.executor import add_executor_options
+
+    add_executor_options(b)  # falls, push, deviation, odometry: the runs as executor jobs
     b.set_defaults(func=_bench)
 
     # the pattern generator / walk tuning area contributes `walk follow` and `walk tune`
@@ -297,7 +300,11 @@ def _bench(args) -> int:
         kw["progress"] = (lambda m: None) if args.json else (lambda m: print(m, file=sys.stderr, flush=True))
     elif args.runs is not None:
         kw.pop("runs")
-    res = fn(**kw)
+    if args.name == "compute":  # CPU time per cycle: one process, never on workers
+        res = fn(**kw)
+    else:
+        n_jobs = kw.get("runs", kw.get("trials", 20)) * len(kw.get("cases", bench.FALL_CASES) if args.name == "falls" else [0])
+        res = bench.run_on_executor(args, n_jobs, lambda ex: fn(**kw, executor=ex))
     emit(res, args.json, bench.format_table(res))
     return 0
 

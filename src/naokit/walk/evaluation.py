@@ -155,18 +155,26 @@ def walk_straight_once(robot, params: WalkParams, speed: float, distance: float,
     return run, req.clipped
 
 
+def _straight_job(faults, start, robot_seed, noise, params, speed, distance, heading, cal):
+    """One run of `evaluate_straight_walk` (an executor job): (WalkRun, clipped)."""
+    robot = simio.make_robot(faults, start, seed=robot_seed, noise=noise)
+    return walk_straight_once(robot, params, speed, distance, heading=heading, calibration=cal)
+
+
 def evaluate_straight_walk(speed_mm_s: float = 150.0, distance_mm: float = 2000.0, runs: int = 10,
                            offsets: str = "factory", calibration: str | None = None, seed: int = 1,
                            params: WalkParams | None = None, start_mm=REPORT_START_MM,
                            heading: float = REPORT_HEADING, noise: bool = True,
-                           progress=None, run_seed: int | None = None, calibration_obj=None) -> StraightWalkResult:
+                           progress=None, run_seed: int | None = None, calibration_obj=None,
+                           executor=None) -> StraightWalkResult:
     """The report's straight-walk evaluation on the simulator (see the module docstring).
 
     `offsets`: "zero", "factory" (the simulator's seeded draw for robot `seed`) or a file of
     encoder offsets; `calibration`: a joint calibration file applied like a NAO framework
     (naokit.robot.calibration; `calibration_obj` a `JointCalibration` instead of a file).
     `run_seed` (default `seed`) draws the start jitter and the per-run noise streams, so the
-    same robot (`seed`) can walk held-out runs. Returns a `StraightWalkResult` (`.to_json()` is the CLI's
+    same robot (`seed`) can walk held-out runs. `executor` (naokit.executor, default serial)
+    runs the walks; the results do not depend on it. Returns a `StraightWalkResult` (`.to_json()` is the CLI's
     `--json` output)."""
     from naokit.errors import InputError
 
@@ -180,18 +188,33 @@ def evaluate_straight_walk(speed_mm_s: float = 150.0, distance_mm: float = 2000.
     faults = simio.faults_for(offsets, seed)
     cal = calibration_obj if calibration_obj is not None else simio.load_calibration_arg(calibration)
     rng = np.random.default_rng(seed if run_seed is None else run_seed)
+    plan = []  # (start, robot seed) per run, drawn in order in the driver
+    for _ in range(runs):
+        jitter = rng.uniform(-START_JITTER_MM, START_JITTER_MM, size=2) / 1000.0
+        plan.append(((start_mm[0] / 1000.0 + jitter[0], start_mm[1] / 1000.0 + jitter[1], heading),
+                     int(rng.integers(2**31))))
+    from naokit.executor import Job, run_jobs
+
+    realism = simio.current_realism()
+    jobs = [Job(f"straight/{i}", simio.call_in_realism,
+                (realism, _straight_job, faults, start, rs, noise, params, speed_mm_s / 1000.0, distance_mm / 1000.0,
+                 heading, cal), seed=rs) for i, (start, rs) in enumerate(plan)]
     out: list[WalkRun] = []
     clipped = False
-    for i in range(runs):
-        jitter = rng.uniform(-START_JITTER_MM, START_JITTER_MM, size=2) / 1000.0
-        start = (start_mm[0] / 1000.0 + jitter[0], start_mm[1] / 1000.0 + jitter[1], heading)
-        robot = simio.make_robot(faults, start, seed=int(rng.integers(2**31)), noise=noise)
-        run, c = walk_straight_once(robot, params, speed_mm_s / 1000.0, distance_mm / 1000.0,
-                                    heading=heading, calibration=cal)
+
+    finished: list[str] = []
+
+    def on_done(job, value):
+        finished.append(job.key)
+        progress(len(finished), runs, value[0])
+
+    sweep = run_jobs(jobs, executor, close=False, on_result=on_done if progress else None)
+    if sweep.failures:
+        f = sweep.failures[0]
+        raise RuntimeError(f"straight walk {f['key']} (robot seed {f['seed']}) failed: {f['error']}")
+    for run, c in sweep.results:
         clipped |= c
         out.append(run)
-        if progress:
-            progress(i + 1, runs, run)
     ok = [r for r in out if not r.fell] or out
     mean_abs = float(np.mean([abs(r.deviation_deg_per_mm) for r in ok]))
     odo = {"distance_error_pct": float(np.mean([r.odometry_distance_error_pct for r in ok])),

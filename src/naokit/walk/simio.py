@@ -65,3 +65,20 @@ def push(robot, force_xyz, duration: float) -> None:
 
 def fallen(robot) -> bool:
     return bool(robot.fallen())
+
+
+def current_realism():
+    """The simulator realism of the running command (`naokit.sim.realism.current()`)."""
+    from naokit.sim.realism import current
+
+    return current()
+
+
+def call_in_realism(realism, fn, *args, **kwargs):
+    """`fn(*args, **kwargs)` with `realism` as the default of every simulated robot it builds.
+    Executor jobs go through this: a worker process is spawned without the driver's realism
+    context, so the job carries it (results then do not depend on the executor)."""
+    from naokit.sim.realism import use
+
+    with use(realism):
+        return fn(*args, **kwargs)

@@ -1,0 +1,56 @@
+"""The walking benchmarks on naokit.executor: the same seeds give the same numbers serial and on
+2 worker processes (spawned: the simulator realism travels with each job), tiny cases."""
+
+from __future__ import annotations
+
+import pytest
+
+from naokit.executor import ProcessExecutor
+from naokit.sim.realism import parse, use
+from naokit.walk import bench
+
+
+def _physics(rows):
+    """The rows without the measured CPU time per cycle (a timing, not a result of the seeds)."""
+    return [{k: v for k, v in r.items() if k != "compute_fraction_median"} for r in rows]
+
+
+def _both(fn, **kw):
+    serial = fn(**kw)
+    ex = ProcessExecutor(2)
+    try:
+        par = fn(**kw, executor=ex)
+    finally:
+        ex.close()
+    return serial, par
+
+
+@pytest.mark.slow
+def test_falls_identical_serial_and_processes_with_realism():
+    case = [c for c in bench.FALL_CASES if c[0] == "forward 300 mm/s"]
+    with use(parse("realistic")):
+        serial, par = _both(bench.bench_falls, runs=2, seconds=4.0, seed=7, cases=case)
+    assert _physics(serial["rows"]) == _physics(par["rows"])
+    # the realism reached the workers: the ideal robot walks measurably differently
+    ideal = bench.bench_falls(runs=2, seconds=4.0, seed=7, cases=case)
+    assert ideal["rows"][0]["speed_error_pct_mean"] != serial["rows"][0]["speed_error_pct_mean"]
+
+
+@pytest.mark.slow
+def test_deviation_and_odometry_identical_serial_and_processes():
+    s, p = _both(bench.bench_deviation, runs=2, distance_mm=250.0, seed=3)
+    assert s["rows"] == p["rows"] and len(s["rows"][1]["deviations_deg_per_mm"]) == 2
+    s, p = _both(bench.bench_odometry, runs=2, distance_mm=250.0, seed=3)
+    assert s["rows"] == p["rows"]
+
+
+def test_walk_bench_cli_reports_the_executor(capsys):
+    import json
+
+    from naokit.cli import main
+
+    assert main(["walk", "bench", "falls", "--case", "forward 100", "--runs", "1", "--seconds", "1",
+                 "--workers", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["executor"] == {"kind": "serial", "workers": 1} and out["wall_seconds"] > 0
+    assert out["rows"][0]["runs"] == 1
