@@ -137,8 +137,17 @@ def test_queued_footsteps_are_walked_and_infeasible_ones_rejected():
     g.enqueue(steps)
     run_gait(g, 400)
     assert g.standing
-    for s in steps[-2:]:
-        assert g.feet[s.side] == s.pose
+    for s in steps[-2:]:  # the commanded poses, in the command frame
+        c = g.command_feet[s.side]
+        assert (c.x, c.y, c.theta) == pytest.approx((s.pose.x, s.pose.y, s.pose.theta), abs=1e-12)
+    # the legs were told strideScaleX-shorter forward steps (stride compensation): three 5 cm
+    # forward steps (each from the stance foot), the sideways parts and the closing step unscaled
+    k = g.params.gait.strideScaleX
+    assert k < 1.0
+    assert g.feet[LEFT].x == pytest.approx(0.15 - 3 * 0.05 * (1 - k), abs=1e-12)
+    assert g.feet[LEFT].y == pytest.approx(0.05, abs=1e-12)
+    rel = g.feet[RIGHT].relative_to(g.feet[LEFT])
+    assert (rel.x, rel.y, rel.theta) == pytest.approx((0.0, -0.1, 0.0), abs=1e-12)
     assert g.steps_taken == 4
 
 
@@ -197,12 +206,15 @@ def test_halt_stops_within_the_current_step_and_the_feet_come_together():
     g.halt()
     ramp.set_speed(0.0, 0.0, 0.0)  # the ordinary stop decelerates at maxAccX
     assert g.speed.is_zero() and not g.queue
-    x0 = g.body_pose().x
+    def plan_x(gg):  # the body in the plan frame (what the legs are told)
+        return 0.5 * (gg.feet[LEFT].x + gg.feet[RIGHT].x)
+
+    x0 = plan_x(g)
     run_gait(g, 300)
     run_gait(ramp, 300)
     assert g.standing and ramp.standing
     # after the current step (<= 0.066 m advance) only closing steps: the body moves at most
     # one step plus half a closing step; the ramped stop walks further
-    halt_dist = g.body_pose().x - x0
+    halt_dist = plan_x(g) - x0
     assert halt_dist < 0.3 * p.report.stepDuration * p.gait.strideScaleX * 1.5 + 1e-9
-    assert ramp.body_pose().x - x0 > halt_dist
+    assert plan_x(ramp) - x0 > halt_dist

@@ -25,6 +25,15 @@ Footsteps come from the speed request (`set_speed`, acceleration-limited, see
 each checked against the foot it is planned from; infeasible ones raise
 `InfeasibleFootstep` with the reason). Future steps are re-planned at every step start, so
 a new request takes effect from the next step on.
+
+Stride compensation: the simulated NAO walks longer steps than its legs are told to (the
+position servos lag in the swing and overshoot at touch-down: +10-15 % on queued 3-6 cm
+steps), so a forward step is planned `gait.strideScaleX` times as long as wanted - for speed
+requests and, the same way, for queued footsteps. Two frames: the *plan frame* (`feet`, what
+the legs are told) and the *command frame* (`command_feet`, `body_pose()`: where the feet are
+meant to land; the frame of `enqueue`). A step's forward distance from its stance foot is
+`strideScaleX` times shorter in the plan frame; sideways and turning parts and backward
+steps are the same in both.
 """
 
 from __future__ import annotations
@@ -121,7 +130,8 @@ class Gait:
         self.gains = preview_gains(dt, g.comHeight, g.previewHorizon, g.previewQe, g.previewR)
         self.controller = PreviewController(self.gains, com_xy)
         self.t = 0.0
-        self.feet: dict[str, Pose2D] = dict(feet)  # feet on the floor (the swing foot's start)
+        self.feet: dict[str, Pose2D] = dict(feet)  # feet on the floor (the swing foot's start), plan frame
+        self.command_feet: dict[str, Pose2D] = dict(feet)  # the same feet in the command frame
         self.request = SpeedRequest(0.0, 0.0, 0.0)
         self.speed = SpeedState()  # committed filtered speed (of the current step)
         self.queue: list[Footstep] = []
@@ -155,35 +165,56 @@ class Gait:
         self._dirty = True
 
     def enqueue(self, steps: list[Footstep]) -> None:
-        """Append externally planned footsteps; each must be feasible from the foot before it.
+        """Append externally planned footsteps (command frame, see the module docstring); each
+        must be feasible from the foot before it.
 
         Raises `InfeasibleFootstep` naming the step and the reason; nothing is queued then.
         """
-        feet, nxt = self._feet_after_committed()
-        if self.queue:
-            for s in self.queue:
-                feet[s.side] = s.pose
-            nxt = other(self.queue[-1].side)
+        feet, cmd, nxt = self._feet_after_committed(command=True)
+        for s in self.queue:
+            cmd[s.side] = self.to_command(s.pose, feet[other(s.side)], cmd[other(s.side)])
+            feet[s.side] = s.pose
+            nxt = other(s.side)
         new = []
         for i, s in enumerate(steps):
             if nxt is not None and s.side != nxt:
                 raise InfeasibleFootstep(f"footstep {i}: must move the {nxt} foot (feet alternate)")
-            why = check_footstep(s, feet[other(s.side)], self.params)
+            stance = other(s.side)
+            why = check_footstep(s, cmd[stance], self.params)
             if why:
                 raise InfeasibleFootstep(f"footstep {i} ({s.side} to x={s.pose.x:.3f} y={s.pose.y:.3f} m): {why}")
-            feet[s.side] = s.pose
+            planned = Footstep(s.side, self.to_plan(s.pose, cmd[stance], feet[stance]))
+            feet[s.side], cmd[s.side] = planned.pose, s.pose
             nxt = other(s.side)
-            new.append(s)
+            new.append(planned)
         self.queue.extend(new)
         self._dirty = True
 
-    def _feet_after_committed(self) -> tuple[dict[str, Pose2D], str | None]:
-        feet = dict(self.feet)
+    def to_plan(self, pose: Pose2D, stance_cmd: Pose2D, stance_plan: Pose2D) -> Pose2D:
+        """A swing-foot pose, command frame -> plan frame, given its stance foot in both."""
+        rel = pose.relative_to(stance_cmd)
+        if rel.x > 0:
+            rel = Pose2D(rel.x * self.params.gait.strideScaleX, rel.y, rel.theta)
+        return stance_plan.compose(rel)
+
+    def to_command(self, pose: Pose2D, stance_plan: Pose2D, stance_cmd: Pose2D) -> Pose2D:
+        """The inverse of `to_plan`."""
+        rel = pose.relative_to(stance_plan)
+        if rel.x > 0:
+            rel = Pose2D(rel.x / self.params.gait.strideScaleX, rel.y, rel.theta)
+        return stance_cmd.compose(rel)
+
+    def _feet_after_committed(self, command: bool = False):
+        """Feet (plan frame) once the current step is done and the foot to move next; with
+        `command`: (plan feet, command-frame feet, next foot)."""
+        feet, cmd = dict(self.feet), dict(self.command_feet)
+        nxt = None
         if self.steps:
             cur = self.steps[0]
+            cmd[cur.swing] = self.to_command(cur.target, cur.support, cmd[other(cur.swing)])
             feet[cur.swing] = cur.target
-            return feet, other(cur.swing)
-        return feet, None
+            nxt = other(cur.swing)
+        return (feet, cmd, nxt) if command else (feet, nxt)
 
     # ---- state ----------------------------------------------------------------------------
     @property
@@ -194,14 +225,15 @@ class Gait:
         return bool(self.queue) or not self.request.is_zero() or not self.speed.is_zero()
 
     def pose_after_step_preview(self) -> Pose2D:
-        """Body pose (plan frame) once the current step and the next planned one are done."""
-        feet = dict(self.feet)
+        """Body pose (command frame) once the current step and the next planned one are done."""
+        feet = dict(self.command_feet)
         for s in self.steps[:2]:
-            feet[s.swing] = s.target
+            feet[s.swing] = self.to_command(s.target, s.support, feet[other(s.swing)])
         return midpose(feet[LEFT], feet[RIGHT])
 
     def body_pose(self) -> Pose2D:
-        return midpose(self.feet[LEFT], self.feet[RIGHT])
+        """The body (mid-feet) pose in the command frame (the frame of queued footsteps)."""
+        return midpose(self.command_feet[LEFT], self.command_feet[RIGHT])
 
     # ---- planning -------------------------------------------------------------------------
     def _feet_together(self, feet: dict[str, Pose2D]) -> bool:
@@ -378,6 +410,8 @@ class Gait:
                 self._begin_step()
         if self.steps and self.t >= self.steps[0].t_end - 1e-9:
             done = self.steps.pop(0)
+            self.command_feet[done.swing] = self.to_command(done.target, done.support,
+                                                            self.command_feet[other(done.swing)])
             self.feet[done.swing] = done.target
             self.steps_taken += 1
             if self.steps:

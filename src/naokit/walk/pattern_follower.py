@@ -36,7 +36,7 @@ class PatternFollower:
         gait = engine.gait
         if gait is None or not gait.standing:
             raise PatternError("the engine must be started and standing before a path is followed")
-        self.gen = PatternGenerator(path, engine.params, dict(gait.feet), goal_heading, pp)
+        self.gen = PatternGenerator(path, engine.params, dict(gait.command_feet), goal_heading, pp)
         self.target = self.gen.preview_steps + 1
         self.enqueued = 0
         self._fill()
