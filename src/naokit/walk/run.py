@@ -21,6 +21,13 @@ from naokit.walk.engine import WalkingEngine
 from naokit.walk.footsteps import wrap
 from naokit.walk.params import WalkParams
 
+# Start of the request walks: a lane clear of everything on the simulator field. The goal posts
+# stand at x = +-4.5 m, |y| <= 1.0 m (hsl2026-small); a 30 s walk at 400 mm/s covers ~12 m and
+# its heading drifts by up to ~0.2 rad (~1 m sideways), so the robot starts behind one goal line
+# at y = 3 m (the touchline; MuJoCo's floor plane collides without bound). From (-4, 2) the
+# drifting 350/400 mm/s walks ran into the far goal post after ~24 s (that was the "falls").
+CLEAR_LANE_START = (-5.0, 3.0, 0.0)
+
 
 @dataclass
 class RequestWalkResult:
@@ -60,11 +67,11 @@ def walk_with_request(vx: float, vy: float, vtheta: float, seconds: float, offse
                       seed: int = 1, params: WalkParams | None = None, push_n: float = 0.0,
                       push_at_s: float | None = None, push_duration_s: float = 0.1,
                       push_direction: float = math.pi / 2, settle_s: float = 3.0,
-                      start: tuple[float, float, float] = (-4.0, 2.0, 0.0), noise: bool = True) -> RequestWalkResult:
+                      start: tuple[float, float, float] = CLEAR_LANE_START, noise: bool = True) -> RequestWalkResult:
     """Walk for `seconds` with a request [m/s, m/s, rad/s]; push `push_n` [N] at `push_at_s`
     (default mid-walk) in direction `push_direction` [rad] relative to the robot's heading
-    (default: from its right towards its left). The default start (-4, 2) keeps 9 m of
-    walking clear of the goals and the ball (the floor plane is unbounded)."""
+    (default: from its right towards its left). The default start `CLEAR_LANE_START` keeps the
+    walk clear of the goals and the ball (the floor plane is unbounded)."""
     from naokit.errors import InputError
 
     if not (math.isfinite(seconds) and seconds > 0):
