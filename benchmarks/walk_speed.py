@@ -3,49 +3,58 @@
 across the hsl2026-small field (touchline to touchline, 6 m) on 10 seeds.
 
     nice .venv/bin/python benchmarks/walk_speed.py [--runs 20] [--seconds 30] [--fastest-runs 10]
-        [--seed 1] [--realism ideal|realistic] [--json]
+        [--seed 1] [--realism ideal|realistic] [--workers N | --ray [ADDRESS]] [--json]
 
 Seeds are held out from the speed experiments that chose the defaults (robot seeds 201-204,
-301-308): the falls runs use robot seeds 1000 x seed + i (i = 0..runs-1), the Fastest Walk
-runs 5000 x seed + i. Takes ~10 min of CPU with the defaults: run it with nice.
+301-308, 2000-2009): the falls runs use robot seeds 1000 x seed + i (i = 0..runs-1), the
+Fastest Walk runs 5000 x seed + i. The runs are executor jobs (`--workers`, `--ray`). Scene:
+the request walks start at `naokit.walk.run.CLEAR_LANE_START` (-5, 3), clear of the goal posts;
+the Fastest Walk crosses the field at x = -2 m. Takes ~25 min of CPU with the defaults: run it
+with nice.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import statistics
-import sys
 
-from naokit.sim.realism import parse, use
-from naokit.walk.bench import FALL_CASES, bench_falls
+from naokit import cli_common as cc
+from naokit.benchmark import run_script
+from naokit.executor import Job, add_executor_options
+from naokit.sim.realism import add_arguments, context_from_args, from_args
+from naokit.walk.bench import FALL_CASES, _sweep, bench_falls, run_on_executor
 from naokit.walk.fastest import IDEAL_SPEED, fastest_walk
 
 CASES = ("forward 350 mm/s", "forward 400 mm/s", "sideways 133 mm/s", "turning 80 deg/s")
 
 
-def run(runs: int, seconds: float, fastest_runs: int, seed: int, progress=None) -> dict:
+def _fastest_job(seed: int) -> dict:
+    return fastest_walk(seed=seed).to_json()
+
+
+def run(runs: int, seconds: float, fastest_runs: int, seed: int, progress=None, executor=None) -> dict:
     cases = [c for c in FALL_CASES if c[0] in CASES]
-    falls = bench_falls(runs, seconds, seed, cases, progress=progress) if runs > 0 else {"rows": []}
-    fw = [fastest_walk(seed=5000 * seed + i) for i in range(fastest_runs)]
+    falls = bench_falls(runs, seconds, seed, cases, progress=progress, executor=executor) if runs > 0 else {"rows": []}
+    fw = _sweep([Job(f"fastest/{i}", _fastest_job, (5000 * seed + i,), seed=5000 * seed + i)
+                 for i in range(fastest_runs)], executor, "Fastest Walk run")
     if progress:
         for r in fw:
-            progress(r.text())
-    times = [r.time_s for r in fw if r.finished]
+            progress(f"Fastest Walk seed {r['seed']}: fell={r['fell']} time {r['time_s']}")
+    times = [r["time_s"] for r in fw if r["finished"]]
     rows_f = [[r["case"], r["runs"], r["seconds"], r["falls"],
                None if r["speed_error_pct_mean"] is None else round(r["speed_error_pct_mean"], 1),
                None if r["speed_error_pct_max_abs"] is None else round(r["speed_error_pct_max_abs"], 1)]
               for r in falls["rows"]]
-    row_w = ["hsl2026-small", len(fw), sum(r.fell for r in fw), sum(r.finished for r in fw),
+    row_w = ["hsl2026-small", len(fw), sum(r["fell"] for r in fw), sum(r["finished"] for r in fw),
              round(statistics.median(times), 2) if times else None, round(max(times), 2) if times else None,
-             round(6.0 / statistics.median(times) * 1000.0) if times else None, round(fw[0].ideal_time_s, 2) if fw else None]
+             round(fw[0]["distance_m"] / statistics.median(times) * 1000.0) if times else None,
+             round(fw[0]["ideal_time_s"], 2) if fw else None]
     return {
         "benchmark": "walk_speed",
-        "command": "nice .venv/bin/python benchmarks/walk_speed.py " + " ".join(sys.argv[1:]),
         "seeds": {"falls": f"1000*{seed}+0..{runs - 1}", "fastest": f"5000*{seed}+0..{fastest_runs - 1}",
-                  "tuning (excluded)": "201-204, 301-308"},
-        "scene_set": "straight walks from (-4, 2) on the simulator field; Fastest Walk across hsl2026-small at x = -2 m",
-        "falls": falls, "fastest": [r.to_json() for r in fw],
+                  "tuning (excluded)": "201-204, 301-308, 2000-2009"},
+        "scene_set": "straight request walks from (-5, 3) (clear of the goal posts) on the simulator field; "
+                     "Fastest Walk across hsl2026-small at x = -2 m",
+        "falls": falls, "fastest": fw,
         "tables": [
             {"name": "speed", "title": f"Falls and achieved speed, {runs} runs of {seconds:.0f} s per case",
              "columns": ["case", "runs", "seconds", "falls", "speed error mean [%]", "speed error max |%|"],
@@ -58,28 +67,28 @@ def run(runs: int, seconds: float, fastest_runs: int, seed: int, progress=None) 
     }
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=20)
-    ap.add_argument("--seconds", type=float, default=30.0)
-    ap.add_argument("--fastest-runs", type=int, default=10)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--realism", default="ideal", choices=["ideal", "realistic"])
-    ap.add_argument("--json", action="store_true")
-    a = ap.parse_args(argv)
-    with use(parse(a.realism)):
-        res = run(a.runs, a.seconds, a.fastest_runs, a.seed, progress=lambda m: print(m, file=sys.stderr, flush=True))
-    res["realism"] = a.realism
-    if a.json:
-        print(json.dumps(res, indent=2))
-    else:
-        for t in res["tables"]:
-            print(t["title"])
-            print(" | ".join(t["columns"]))
-            for row in t["rows"]:
-                print(" | ".join(str(v) for v in row))
-    return 0
+def options(ap) -> None:
+    ap.add_argument("--runs", type=cc.nonneg_int(10000), default=20,
+                    help="runs per falls case (0 = Fastest Walk only)")
+    ap.add_argument("--seconds", type=cc.positive_float("s", 3600), default=30.0, help="seconds per falls run")
+    ap.add_argument("--fastest-runs", type=cc.positive_int(10000), default=10, help="Fastest Walk runs")
+    add_executor_options(ap)
+    add_arguments(ap, default="realistic")
+
+
+def _main(a, progress) -> dict:
+    with context_from_args(a):
+        n = a.runs * len(CASES) + a.fastest_runs
+        res = run_on_executor(a, n, lambda ex: run(a.runs, a.seconds, a.fastest_runs, a.seed, progress, ex))
+    return res | {"realism": from_args(a).to_json()}
+
+
+def _text(res: dict) -> str:
+    out = []
+    for t in res["tables"]:
+        out += [t["title"], " | ".join(t["columns"])] + [" | ".join(str(v) for v in row) for row in t["rows"]]
+    return "\n".join(out)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run_script(__doc__, options, _main, _text))

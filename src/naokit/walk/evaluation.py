@@ -263,21 +263,23 @@ HELDOUT_RUN_SEED = 10_000  # held-out walks of the same robot use run seed seed 
 
 
 def odometry_lut_survey(speeds_mm_s, runs: int, distance_mm: float, offsets: str, seed: int,
-                        params: WalkParams | None = None, calibration: str | None = None, run_seed: int | None = None):
+                        params: WalkParams | None = None, calibration: str | None = None, run_seed: int | None = None,
+                        executor=None):
     """Survey walks per speed (report 4.1 protocol) -> {speed: [(heading error [deg], odometry distance [m])]}
     and the number of falls (a fall ends that walk; it is counted and left out)."""
     survey: dict[float, list[tuple[float, float]]] = {}
     falls = 0
     for v in speeds_mm_s:
         res = evaluate_straight_walk(v, distance_mm, runs, offsets, calibration, seed, params,
-                                     start_mm=(-3200.0, 0.0), heading=0.0, run_seed=run_seed)
+                                     start_mm=(-3200.0, 0.0), heading=0.0, run_seed=run_seed, executor=executor)
         falls += res.falls
         survey[float(v)] = [(r.odometry_heading_error_deg, r.odometry_distance_m) for r in res.runs if not r.fell]
     return survey, falls
 
 
 def odometry_lut_heldout(lut, speeds_mm_s, runs: int, distance_mm: float, offsets: str, seed: int,
-                         params: WalkParams | None = None, calibration: str | None = None, oracle: bool = True) -> dict:
+                         params: WalkParams | None = None, calibration: str | None = None, oracle: bool = True,
+                         executor=None) -> dict:
     """Apply `lut` (naokit.walk.odometry_lut.OdometryLut) to held-out walks of the same robot
     (run seed `seed + HELDOUT_RUN_SEED`): mean |heading error| after `distance_mm` before and
     after the correction, per speed and overall; for comparison the cause corrected instead:
@@ -289,7 +291,7 @@ def odometry_lut_heldout(lut, speeds_mm_s, runs: int, distance_mm: float, offset
     falls = 0
     for v in speeds_mm_s:
         res = evaluate_straight_walk(v, distance_mm, runs, offsets, None, seed, params,
-                                     start_mm=(-3200.0, 0.0), heading=0.0, run_seed=rs)
+                                     start_mm=(-3200.0, 0.0), heading=0.0, run_seed=rs, executor=executor)
         falls += res.falls
         ok = [r for r in res.runs if not r.fell]
         b = [abs(r.odometry_heading_error_deg) for r in ok]
@@ -311,7 +313,8 @@ def odometry_lut_heldout(lut, speeds_mm_s, runs: int, distance_mm: float, offset
 
                 obj = JointCalibration(simio.faults_for(offsets, seed).encoder_offsets)
             rc = evaluate_straight_walk(v, distance_mm, runs, offsets, cal_file, seed, params,
-                                        start_mm=(-3200.0, 0.0), heading=0.0, run_seed=rs, calibration_obj=obj)
+                                        start_mm=(-3200.0, 0.0), heading=0.0, run_seed=rs, calibration_obj=obj,
+                                        executor=executor)
             okc = [r for r in rc.runs if not r.fell]
             h = [abs(r.odometry_heading_error_deg) for r in okc]
             acc += h
