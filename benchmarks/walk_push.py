@@ -16,14 +16,18 @@ def options(ap) -> None:
     ap.add_argument("--trials", type=cc.positive_int(10000), default=20)
     ap.add_argument("--force", type=cc.nonneg_float("N", 1000), default=20.0, help="push force [N]")
     ap.add_argument("--duration", type=cc.positive_float("s", 10), default=0.1, help="push duration [s]")
+    ap.add_argument("--speed", type=cc.nonneg_float("mm/s", 400), default=300.0, help="walking speed [mm/s]")
+    ap.add_argument("--directions", choices=["all", "lateral"], default="all",
+                    help="all: from the right, left, behind, front in turn; lateral: right and left")
     add_executor_options(ap)
     add_arguments(ap, default="realistic")
 
 
 def run(a, progress) -> dict:
     with context_from_args(a):
-        return run_on_executor(a, a.trials, lambda ex: bench_push(a.trials, a.force, a.duration, seed=a.seed,
-                                                                   progress=progress, executor=ex))
+        return run_on_executor(a, a.trials, lambda ex: bench_push(
+            a.trials, a.force, a.duration, a.speed / 1000.0, seed=a.seed, progress=progress, executor=ex,
+            directions=a.directions))
 
 
 if __name__ == "__main__":

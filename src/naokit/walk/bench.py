@@ -96,33 +96,51 @@ def _push_trial(speed, t, params, force_n, duration_s, direction, seed) -> bool:
                                   push_duration_s=duration_s, push_direction=direction, seed=seed).fell)
 
 
-def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1, speed: float = 0.15,
-               seed: int = 1, progress=None, executor=None) -> dict:
-    """`executor` (naokit.executor, default serial) runs the independent trials."""
+PUSH_DIRECTIONS = (("from the right", math.pi / 2), ("from the left", -math.pi / 2),
+                   ("from behind", 0.0), ("from the front", math.pi))  # push direction rel. to the heading
+
+
+def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1, speed: float = 0.30,
+               seed: int = 1, progress=None, executor=None, directions: str = "all") -> dict:
+    """Pushes at random gait phases (3.0-3.5 s after the request), the directions in turn
+    (`directions`: "all" = right, left, behind, front; "lateral" = right, left); robot seeds
+    1000 x seed + k. `executor` (naokit.executor, default serial) runs the independent trials."""
+    dirs = PUSH_DIRECTIONS if directions == "all" else PUSH_DIRECTIONS[:2]
     rng = np.random.default_rng(seed)
-    plan = [(3.0 + float(rng.uniform(0.0, 0.5)), (1 if i % 2 else -1) * math.pi / 2, seed * 1000 + i) for i in range(trials)]
+    plan = [(3.0 + float(rng.uniform(0.0, 0.5)), dirs[i % len(dirs)], seed * 1000 + i) for i in range(trials)]
     rows = []
     variants = (("tilt compensation + step adjustment (default)", True, True),
                 ("tilt compensation only", True, False),
                 ("ankle gyro feedback only (reference)", False, False))
     from naokit.executor import Job
 
+    table = []
     for label, tilt_comp, step_adj in variants:
         p = WalkParams()
         p.balance.stepAdjustment = step_adj
         p.balance.swingTiltCompensation = tilt_comp
-        jobs = [Job(f"{label}/{k}", _push_trial, (speed, t, p, force_n, duration_s, d, s), seed=s)
+        jobs = [Job(f"{label}/{k}", _push_trial, (speed, t, p, force_n, duration_s, d[1], s), seed=s)
                 for k, (t, d, s) in enumerate(plan)]
         results = _sweep(jobs, executor, "push trial")
         survived = 0
+        per_dir = {name: [0, 0] for name, _ in dirs}
         for k, ((_t, d, _s), fell) in enumerate(zip(plan, results, strict=True)):
             survived += not fell
+            per_dir[d[0]][0] += not fell
+            per_dir[d[0]][1] += 1
             if progress:
-                progress(f"{label} trial {k + 1}/{trials}: {'from the right' if d > 0 else 'from the left'} fell={fell}")
+                progress(f"{label} trial {k + 1}/{trials}: {d[0]} fell={fell}")
         rows.append({"case": label, "trials": trials, "force_n": force_n, "duration_s": duration_s,
-                     "survived": survived, "survival_pct": 100.0 * survived / trials})
-    return {"benchmark": "push", "target": "survive 20 N / 0.1 s lateral pushes in >= 80 % of trials",
-            "rows": rows, "machine": _machine()}
+                     "survived": survived, "survival_pct": 100.0 * survived / trials,
+                     "survived_by_direction": {n: f"{a}/{b}" for n, (a, b) in per_dir.items()}})
+        table.append([label] + [f"{a}/{b}" for a, b in per_dir.values()] + [f"{survived}/{trials}"])
+    return {"benchmark": "push", "target": ">= 18/20 pushes of 20 N / 0.1 s survived at 300 mm/s (lateral and frontal)",
+            "rows": rows, "machine": _machine(), "speed_mm_s": speed * 1000.0,
+            "seeds": f"robot seeds {seed * 1000}..{seed * 1000 + trials - 1}, push times from rng({seed})",
+            "scene_set": f"straight walks at {speed * 1000:.0f} mm/s from (-5, 3), one push per walk",
+            "tables": [{"name": "push", "title": f"{force_n:.0f} N / {duration_s:.1f} s pushes on the torso at "
+                                                 f"{speed * 1000:.0f} mm/s: survived per direction",
+                        "columns": ["engine"] + [n for n, _ in dirs] + ["all"], "rows": table}]}
 
 
 def bench_deviation(runs: int = 10, speed_mm_s: float = 150.0, distance_mm: float = 2000.0, seed: int = 1,
