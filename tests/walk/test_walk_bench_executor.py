@@ -54,3 +54,18 @@ def test_walk_bench_cli_reports_the_executor(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["executor"] == {"kind": "serial", "workers": 1} and out["wall_seconds"] > 0
     assert out["rows"][0]["runs"] == 1
+
+
+@pytest.mark.parametrize("script,args", [("walk_odometry_lut.py", ["--robots", "one,two"]),
+                                         ("walk_push.py", ["--directions", "up"]),
+                                         ("walk_speed.py", ["--runs", "-1"]),
+                                         ("walk_falls.py", ["--case", "nothing like this", "--runs", "1"])])
+def test_walk_benchmark_scripts_refuse_bad_input_in_one_line(script, args):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / script
+    p = subprocess.run([sys.executable, str(path), *args, "--json"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2, (p.stdout, p.stderr)
+    assert "Traceback" not in p.stderr + p.stdout
