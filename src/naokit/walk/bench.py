@@ -84,8 +84,16 @@ def bench_falls(runs: int = 20, seconds: float = 30.0, seed: int = 1, cases=None
                      "speed_error_pct_max_abs": float(np.abs(e).max()) if len(e) else None,
                      "compute_fraction_median": float(np.median(comp)),
                      "no_fall": falls == 0, "speed_within_10pct": bool(len(e) and np.abs(e).max() <= 10.0)})
+    table = [[r["case"], r["runs"], r["seconds"], r["falls"],
+              None if r["speed_error_pct_mean"] is None else round(r["speed_error_pct_mean"], 1),
+              None if r["speed_error_pct_max_abs"] is None else round(r["speed_error_pct_max_abs"], 1)] for r in rows]
     return {"benchmark": "falls", "target": "no fall in 20 runs of 30 s per case; achieved speed within 10 %",
-            "rows": rows, "machine": _machine(), "seeds": f"robot seeds {seed * 1000}..{seed * 1000 + runs - 1}"}
+            "rows": rows, "machine": _machine(), "seeds": f"robot seeds {seed * 1000}..{seed * 1000 + runs - 1}",
+            "scene_set": "straight request walks from (-5, 3) facing +x, clear of the goal posts (zero offsets)",
+            "tables": [{"name": "falls", "title": f"Falls and achieved speed (ground truth, steady state), {runs} runs "
+                                                  f"of {seconds:.0f} s per case",
+                        "columns": ["case", "runs", "seconds", "falls", "speed error mean [%]", "speed error max |%|"],
+                        "rows": table}]}
 
 
 def _push_trial(speed, t, params, force_n, duration_s, direction, seed) -> bool:
