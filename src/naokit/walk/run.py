@@ -25,7 +25,7 @@ from naokit.walk.params import WalkParams
 # stand at x = +-4.5 m, |y| <= 1.0 m (hsl2026-small); a 30 s walk at 400 mm/s covers ~12 m and
 # its heading drifts by up to ~0.2 rad (~1 m sideways), so the robot starts behind one goal line
 # at y = 3 m (the touchline; MuJoCo's floor plane collides without bound). From (-4, 2) the
-# drifting 350/400 mm/s walks ran into the far goal post after ~24 s (that was the "falls").
+# drifting 350 mm/s walk of tuning seed 2004 ran into the far goal post after ~24 s and fell.
 CLEAR_LANE_START = (-5.0, 3.0, 0.0)
 
 
