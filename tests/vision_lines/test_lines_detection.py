@@ -78,3 +78,10 @@ def test_rendered_lines_land_on_the_model_through_the_true_camera():
     d = point_segment_distances(pts, pa, pb).min(axis=1)
     assert np.median(d) < 0.3, np.median(d)
     assert math.isfinite(float(np.mean(d[d < 3])))
+    # half a pixel off (the w/2 convention) is clearly worse: the test sees the principal point
+    d_half = point_segment_distances(pts, pa + 0.5, pb + 0.5).min(axis=1)
+    assert np.median(d_half) > np.median(d) + 0.15, (np.median(d), np.median(d_half))
+    # the simulator's own K is the same camera
+    from naokit.sim.model import camera_intrinsics
+
+    assert np.allclose(camera_intrinsics(320, 240), K.matrix)

@@ -28,9 +28,10 @@ def test_field_lines_recover_the_injected_offsets(line_set, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["method"] == "lines" and d["robot_seconds"] <= 90
     err = np.array([d["offsets_deg"][n] - d["true_offsets_deg"][n] for n in d["params"]])
-    assert math.sqrt(np.mean(err**2)) < 0.4 and np.max(np.abs(err)) < 1.0, err
+    # the targets: <= 0.1 deg RMS, <= 0.25 deg worst per offset
+    assert math.sqrt(np.mean(err**2)) <= 0.1 and np.max(np.abs(err)) <= 0.25, err
     assert d["near_px_after"] < d["near_px_before"] and d["far_px_after"] < d["far_px_before"]
-    assert set(d["observability"]) >= set(d["params"])
+    assert set(d["observability"]) >= set(d["params"]) | {"PoseYaw", "PoseZ", "PoseYawRate"}
     assert (line_set / "camera_calibration.toml").exists()
 
 

@@ -29,7 +29,7 @@ GOAL_POST_DIAMETER = _F.goal_post_diameter
 GOAL_HEIGHT = _F.goal_height
 BALL_RADIUS = 0.05
 BALL_MASS = 0.044  # [kg]
-CIRCLE_SEGMENTS = 32
+CIRCLE_SEGMENTS = 96  # the circle drawn as a 96-gon (1.5 mm from the true circle at r = 0.725 m)
 
 
 def field_model(name: str | Field | None = None) -> Field:

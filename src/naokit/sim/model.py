@@ -57,6 +57,7 @@ FOOT_WIDTH = 0.09
 FOOT_BACK = 0.055  # sole extends this far behind the ankle axis [m]
 FOOT_OUTWARD = 0.005  # sole centre shifted outwards [m]
 SOLE_THICKNESS = 0.02
+LINE_HALF_HEIGHT = 0.0001  # painted lines: 0.2 mm boxes on the floor (their top is where the field model has them)
 BUMPER_DEPTH = 0.008  # bumper strip in front of the sole, 4..38 mm above the floor [m]
 
 
@@ -111,9 +112,11 @@ def camera_rotation_mujoco(rot_camera_in_parent: np.ndarray) -> np.ndarray:
 
 
 def camera_intrinsics(width: int = CAMERA_WIDTH, height: int = CAMERA_HEIGHT) -> np.ndarray:
-    """3x3 pinhole matrix K of a rendered image (square pixels, vertical FOV 47.6 deg)."""
+    """3x3 pinhole matrix K of a rendered image (square pixels, vertical FOV 47.6 deg over the
+    full image height; principal point at the image centre in OpenCV's pixel convention, pixel
+    (0, 0) the centre of the top-left pixel: ((w - 1) / 2, (h - 1) / 2), as MuJoCo renders)."""
     f = (height / 2.0) / math.tan(math.radians(CAMERA_VFOV_DEG) / 2.0)
-    return np.array([[f, 0.0, width / 2.0], [0.0, f, height / 2.0], [0.0, 0.0, 1.0]])
+    return np.array([[f, 0.0, (width - 1) / 2.0], [0.0, f, (height - 1) / 2.0], [0.0, 0.0, 1.0]])
 
 
 def _geoms(link: str, side_y: float) -> list[str]:
@@ -220,8 +223,8 @@ def _field_xml(name: str | None = None) -> list[str]:
         length = math.hypot(x1 - x0, y1 - y0) + fld.line_width
         yaw = math.atan2(y1 - y0, x1 - x0)
         out.append(
-            f'<geom name="line{k}" type="box" size="{length / 2:.6g} {fld.line_width / 2} 0.0005" '
-            f'pos="{(x0 + x1) / 2:.6g} {(y0 + y1) / 2:.6g} 0.0006" euler="0 0 {yaw:.6g}" rgba="1 1 1 1" '
+            f'<geom name="line{k}" type="box" size="{length / 2:.6g} {fld.line_width / 2} {LINE_HALF_HEIGHT}" '
+            f'pos="{(x0 + x1) / 2:.6g} {(y0 + y1) / 2:.6g} {LINE_HALF_HEIGHT}" euler="0 0 {yaw:.6g}" rgba="1 1 1 1" '
             f'contype="0" conaffinity="0" group="2"/>'
         )
     r = fld.goal_post_diameter / 2

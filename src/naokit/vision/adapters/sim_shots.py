@@ -2,12 +2,16 @@
 
 `shoot_lines(out_dir, seed, config)` builds a `SimRobot` with hidden faults drawn like real
 robots (`draw_real_faults`), places it at the stated pose, lets the physics settle, sweeps the
-head (`SWEEPS`) and at every head pose records what a real robot would record: the measured
-HeadYaw / HeadPitch (encoder offsets, noise and play of the simulator's sensor model), the IMU's
-angleX / angleY (noise, mounting error), the torso height and offset from the feet from the leg
+head (`SWEEPS`; each pose approached from the same side, `approach_rad`, so the joints' play is
+taken up the same way) and at every head pose buffers `imu_window_s` of joint readings and raw
+IMU samples, takes both images at the window's middle and records what a real robot would: the
+measured HeadYaw / HeadPitch (mean over the window; encoder offsets, noise and play of the
+simulator's sensor model), the torso roll / pitch at the image time from the buffered IMU
+(`naokit.vision.matrix.attitude`; noise, mounting error), the torso height and offset from the feet from the leg
 forward kinematics of the measured joint angles, and both camera images (MuJoCo render through
 the cameras' true, mis-mounted poses; Gaussian blur and sensor noise added). The truth
-(`ground_truth.json`) is written beside the set for reporting only.
+(`ground_truth.json`: offsets, and per image the true camera / torso poses and head angles) is
+written beside the set for reporting only.
 
 Faults drawn like real robots (`draw_real_faults`): per camera |roll|, |pitch| (tilt), |yaw|
 (pan) log-normal with medians 1.8 / 1.1 / 0.8 deg (HULKs' shipped per-head corrections: median
@@ -37,6 +41,7 @@ from naokit.field import DEFAULT_FIELD, load_field
 from naokit.fileio import atomic_write_bytes, atomic_write_json
 from naokit.robot.kinematics import pose_sole_to_torso
 from naokit.robot.port import JOINT_INDEX
+from naokit.vision.matrix.attitude import attitude_at
 from naokit.vision.matrix.camera_matrix import PARAMS
 from naokit.vision.matrix.camera_model import CameraIntrinsics
 from naokit.vision.matrix.shots import Shot, ShotSet, save_shot_set
@@ -111,8 +116,9 @@ class LineShootConfig:
     blur_px: float = 0.7
     posture: str = "walkingStand"
     head_speed: float = 0.5  # [rad/s]
-    wait_s: float = 0.8  # after each head motion (B-Human: 0.5 s)
-    average_cycles: int = 20  # joint and IMU readings averaged over these control cycles at capture
+    approach_rad: float = 0.05  # each head pose is approached from this far above in yaw and pitch
+    wait_s: float = 0.5  # after each head motion (B-Human: 0.5 s)
+    imu_window_s: float = 2.0  # joints averaged and IMU buffered over this window, images at its centre
 
 
 def intrinsics_of_render(width: int, height: int) -> CameraIntrinsics:
@@ -167,40 +173,53 @@ def shoot_lines(out_dir: str | Path, seed: int, config: LineShootConfig | None =
     robot.step(100)  # settle 1 s
     t0 = robot.time()
     ih, ip = JOINT_INDEX["HeadYaw"], JOINT_INDEX["HeadPitch"]
-    target = robot.joint_angles().copy()  # hold the posture as commanded
     from naokit.robot.postures import posture as get_posture
 
     target = get_posture(cfg.posture).angles.copy()
     shots: list[Shot] = []
+    shot_truth: list[dict] = []
     intr = intrinsics_of_render(cfg.width, cfg.height)
     img_rng = np.random.default_rng([seed, 32])
     k = 0
     for yaw, pitch in sweep_poses(cfg.sweep):
-        start = np.array([target[ih], target[ip]])
-        goal = np.array([yaw, pitch])
-        n = max(1, int(math.ceil(np.max(np.abs(goal - start)) / cfg.head_speed / robot.dt)))
-        for i in range(1, n + 1):
-            target[ih], target[ip] = start + (goal - start) * i / n
-            robot.command(target)
-            robot.step(1)
+        # every pose approached from the same side (play taken up the same way each time)
+        for goal in (np.array([yaw, pitch]) + cfg.approach_rad, np.array([yaw, pitch])):
+            start = np.array([target[ih], target[ip]])
+            n = max(1, int(math.ceil(np.max(np.abs(goal - start)) / cfg.head_speed / robot.dt)))
+            for i in range(1, n + 1):
+                target[ih], target[ip] = start + (goal - start) * i / n
+                robot.command(target)
+                robot.step(1)
         robot.step(max(1, int(round(cfg.wait_s / robot.dt))))
-        qs, rolls, pitches = [], [], []
-        for _ in range(cfg.average_cycles):
+        # buffer joints and raw IMU over a window; the images are taken at its centre
+        n_win = max(3, int(round(cfg.imu_window_s / robot.dt)))
+        centre = n_win // 2
+        qs, gyros, accs, images, truth_now = [], [], [], {}, {}
+        for i in range(n_win):
             robot.step(1)
             qs.append(robot.joint_angles())
             imu = robot.imu()
-            rolls.append(imu.angle_x)
-            pitches.append(imu.angle_y)
+            gyros.append(imu.gyro)
+            accs.append(imu.accel)
+            if i == centre:
+                capture_time = robot.time() - t0
+                for cam in ("top", "bottom"):
+                    images[cam] = _noisy(robot.render(cam, cfg.width, cfg.height), cfg, img_rng)
+                    truth_now[cam] = {"camera_to_field": robot.true_pose_camera_to_world(cam).tolist(),
+                                      "torso_to_field": robot.true_pose_torso_to_world().tolist(),
+                                      "feet_pose": list(robot.robot_pose_2d()),
+                                      "head_true_rad": [float(robot.true_joint_angles()[ih]),
+                                                        float(robot.true_joint_angles()[ip])]}
         q = np.mean(qs, axis=0)
-        roll, tpitch = float(np.mean(rolls)), float(np.mean(pitches))
+        roll, tpitch = attitude_at(np.array(gyros), np.array(accs), robot.dt, centre)
         height, tx, ty = _torso_from_feet(q, roll, tpitch)
         for cam in ("top", "bottom"):
-            img = _noisy(robot.render(cam, cfg.width, cfg.height), cfg, img_rng)
-            ok, png = cv2.imencode(".png", img[..., ::-1])
+            ok, png = cv2.imencode(".png", images[cam][..., ::-1])
             name = f"shot_{k:02d}_{cam}.png"
             atomic_write_bytes(out / name, png.tobytes())
             shots.append(Shot(name, cam, float(q[ih]), float(q[ip]), roll, tpitch, height, None, (tx, ty),
-                              robot.time() - t0))
+                              capture_time))
+            shot_truth.append({"image": name, **truth_now[cam]})
         k += 1
     seconds = robot.time() - t0
     truth = true_offsets(faults)
@@ -208,7 +227,7 @@ def shoot_lines(out_dir: str | Path, seed: int, config: LineShootConfig | None =
           "true_pose": {"x_m": true_pose[0], "y_m": true_pose[1], "yaw_deg": math.degrees(true_pose[2])},
           "encoder_offsets_deg": {"HeadYaw": math.degrees(faults.encoder_offsets[ih]),
                                   "HeadPitch": math.degrees(faults.encoder_offsets[ip])},
-          "seed": int(seed)}
+          "seed": int(seed), "shots": shot_truth}
     atomic_write_json(out / "ground_truth.json", gt)
     ss = ShotSet(out, {"top": intr, "bottom": intr}, shots, robot_name or f"sim-seed-{seed}", "ground_truth.json",
                  kind="lines", field_name=cfg.field, robot_pose=tuple(stated), sweep=cfg.sweep, robot_seconds=seconds)

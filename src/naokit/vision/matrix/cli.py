@@ -343,7 +343,9 @@ def lines_result_json(ss, res, truth: dict | None) -> dict:
         "robot_seconds": None if ss.robot_seconds is None else round(ss.robot_seconds, 2),
         "observability": res.observability.to_dict(),
         "pose_correction": {"x_m": round(res.pose_correction[0], 4), "y_m": round(res.pose_correction[1], 4),
-                            "yaw_deg": round(math.degrees(res.pose_correction[2]), 4)},
+                            "yaw_deg": round(math.degrees(res.pose_correction[2]), 4),
+                            "height_m": round(res.height_error, 5),
+                            "yaw_drift_deg_per_s": None if res.yaw_drift is None else round(math.degrees(res.yaw_drift), 5)},
         "points_used": res.points_used, "shots_used": res.shots_used,
         "shots_without_lines": res.shots_without_lines,
     }

@@ -69,6 +69,12 @@ def _scan(y: np.ndarray, white: np.ndarray, green: np.ndarray, thr: float, gap: 
 
 def detect_line_points(rgb: np.ndarray, params: LineDetectorParams | None = None) -> np.ndarray:
     """(N, 2) pixel coordinates (u, v) of field-line centre points in an RGB uint8 image."""
+    return detect_line_scans(rgb, params)[0]
+
+
+def detect_line_scans(rgb: np.ndarray, params: LineDetectorParams | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Line centre points (N, 2) and, per point, whether it came from a vertical scan (a column:
+    its v is the run centre) or a horizontal one (a row: its u is the run centre)."""
     p = params or LineDetectorParams()
     img = np.asarray(rgb)
     if img.ndim != 3 or img.shape[2] != 3:
@@ -82,13 +88,15 @@ def detect_line_points(rgb: np.ndarray, params: LineDetectorParams | None = None
     max_w = max(3, int(p.max_width_frac * h))
     cols = np.arange(p.step // 2, w, p.step)
     rows = np.arange(p.step // 2, h, p.step)
-    out = []
+    out, vertical = [], []
     v = _scan(y[:, cols].T, white[:, cols].T, green[:, cols].T, p.white_y, p.gap, max_w)  # along columns
     if len(v):
         out.append(np.column_stack([cols[v[:, 0].astype(int)], v[:, 1]]))
+        vertical.append(np.ones(len(v), dtype=bool))
     hz = _scan(y[rows, :], white[rows, :], green[rows, :], p.white_y, p.gap, max_w)  # along rows
     if len(hz):
         out.append(np.column_stack([hz[:, 1], rows[hz[:, 0].astype(int)]]))
+        vertical.append(np.zeros(len(hz), dtype=bool))
     if not out:
-        return np.zeros((0, 2))
-    return np.concatenate(out).astype(float)
+        return np.zeros((0, 2)), np.zeros(0, dtype=bool)
+    return np.concatenate(out).astype(float), np.concatenate(vertical)

@@ -1,4 +1,7 @@
-"""Camera-matrix calibration from field lines (no chessboard): the robot stands at a known pose,
+"""(Over 500 lines on purpose: the field-line problem, its solver, observability and refusals are one
+unit; the residual model and the checks share the problem's state.)
+
+Camera-matrix calibration from field lines (no chessboard): the robot stands at a known pose,
 sweeps its head, and the offsets of the kinematic chain (`naokit.vision.matrix.camera_matrix`)
 are fitted so that the detected line points fall on the field model's lines.
 
@@ -9,8 +12,12 @@ Pipeline:
    feet from the shot's leg FK). For a candidate offset vector each camera pose follows from
    the measured head angles and IMU (`pose_camera_to_robot`); the model segments are clipped
    in front of the camera and projected.
-3. Residual of a point: its pixel distance to the nearest projected model line (association
-   recomputed at every evaluation, so it follows the estimate) - pixel residuals, as HULKs'.
+3. Residual of a point: its pixel distance to the nearest model line (association recomputed at
+   every evaluation, so it follows the estimate) - pixel residuals, as HULKs'. A line's image
+   position is the middle between its two projected edges along the point's scan line (the
+   detector reports run centres; on near lines they lie below the projected centre line), and
+   a point beyond a line's end counts that distance too; the minimum over the lines keeps the
+   residual continuous.
 4. Start: per camera a coarse grid over roll x tilt (2 deg, +-14 deg) and then pan, scored
    with a truncated cost (15 px), so offsets of 7-14 deg are found; then
    `scipy.optimize.least_squares` (trust-region reflective, soft-L1 loss, scale 1 px) over the
@@ -28,7 +35,11 @@ chain; HeadPan is a second robot yaw and HeadTilt only the cameras' parallax sep
 camera tilts, so the observability check refuses it from one pose).
 Always fitted besides (nuisance): the robot's actual pose on the field relative to the stated
 one (dx, dy [m], dyaw [rad]) - a robot is never placed or settled exactly; its yaw is HULKs'
-"robot yaw" and absorbs a HeadYaw encoder offset as well. A correction beyond `MAX_POSE_M` /
+"robot yaw" and absorbs a HeadYaw encoder offset as well -, the cameras' height error (dz [m]:
+turf, sinking feet, leg encoder offsets, the shift of the cameras by a HeadPitch encoder offset
+that the camera tilts cannot carry) and, when the capture times span `MIN_DRIFT_SPAN_S`, the
+robot's yaw drift (rad/s, linear in the capture time: head motions turn a standing robot slowly
+on its feet). A correction beyond `MAX_POSE_M` /
 `MAX_POSE_DEG` means the robot did not stand where the set says: refused.
 """
 
@@ -45,7 +56,7 @@ from naokit.errors import InputError
 from naokit.field import Field, load_field
 from naokit.vision.matrix.camera_matrix import PARAMS, check_offsets, pose_camera_to_robot
 from naokit.vision.matrix.camera_model import OPTICAL_FROM_CAMERA, CameraIntrinsics
-from naokit.vision.matrix.line_detection import LineDetectorParams, detect_line_points
+from naokit.vision.matrix.line_detection import LineDetectorParams, detect_line_scans
 from naokit.vision.matrix.shots import Shot
 
 PARAM_SETS: dict[str, tuple[str, ...]] = {
@@ -69,7 +80,10 @@ MAX_POINTS_PER_SHOT = 60  # in the grid search
 MAX_FIT_POINTS_PER_SHOT = 300  # in the least squares (evenly thinned)
 MAX_POSE_M = 0.25
 MAX_POSE_DEG = 8.0
-POSE = ("PoseX", "PoseY", "PoseYaw")  # nuisance: actual - stated robot pose [m, m, rad]
+# nuisance: actual - stated robot pose [m, m, rad], camera height error [m], yaw drift [rad/s]
+POSE = ("PoseX", "PoseY", "PoseYaw", "PoseZ", "PoseYawRate")
+MAX_HEIGHT_M = 0.02
+MIN_DRIFT_SPAN_S = 5.0  # the yaw drift is fitted when the capture times span at least this
 MAX_RMS_PX = 4.0  # after the fit; more = the lines do not match the field at the stated pose
 
 
@@ -94,6 +108,15 @@ class LineObservation:
     shot: Shot
     intrinsics: CameraIntrinsics
     pixels: np.ndarray  # (N, 2) detected line points [px]
+    vertical: np.ndarray | None = None  # (N,) bool: point from a vertical scan (None: perpendicular residuals)
+
+    def thinned(self, n: int) -> LineObservation:
+        """At most n points, evenly spread over the detection order."""
+        if len(self.pixels) <= n:
+            return self
+        idx = np.linspace(0, len(self.pixels) - 1, n).astype(int)
+        return LineObservation(self.index, self.shot, self.intrinsics, self.pixels[idx],
+                               None if self.vertical is None else self.vertical[idx])
 
 
 def _rz(a: float) -> np.ndarray:
@@ -136,41 +159,63 @@ class LineProblem:
         segs = np.array(fld.drawn_segments(CIRCLE_SEGMENTS))
         self.seg_a = np.column_stack([segs[:, :2], np.zeros(len(segs))])
         self.seg_b = np.column_stack([segs[:, 2:], np.zeros(len(segs))])
-        self.pose_correction = np.zeros(3)
+        d = self.seg_b - self.seg_a
+        self.seg_n = np.column_stack([-d[:, 1], d[:, 0], np.zeros(len(d))]) / np.maximum(
+            np.linalg.norm(d, axis=1), 1e-12)[:, None] * (fld.line_width / 2)  # half-width normal, floor
+        times = [o.shot.time for o in self.observations]
+        self.fit_drift = all(t is not None for t in times) and (max(times) - min(times) >= MIN_DRIFT_SPAN_S)
+        t = np.array([float(t) if t is not None else 0.0 for t in times])
+        self.times = t - t.mean() if self.fit_drift else np.zeros(len(t))
+        self.n_pose = 5 if self.fit_drift else 4
+        self.pose_correction = np.zeros(5)
         self._set_pose(self.pose_correction)
         self.masks = [np.ones(len(o.pixels), dtype=bool) for o in self.observations]
         self.evaluations = 0
 
     @property
     def n_params(self) -> int:
-        return len(self.names) + 3
+        return len(self.names) + self.n_pose
+
+    @property
+    def pose_names(self) -> tuple[str, ...]:
+        return POSE[:self.n_pose]
 
     def pose(self, correction: np.ndarray | None = None) -> tuple[float, float, float]:
+        """The robot's mean pose on the field (stated + correction)."""
         c = self.pose_correction if correction is None else correction
         return (self.robot_pose[0] + float(c[0]), self.robot_pose[1] + float(c[1]), self.robot_pose[2] + float(c[2]))
 
+    def pose_of(self, k: int) -> tuple[float, float, float]:
+        """The robot's pose at image k's capture (the mean pose plus the yaw drift)."""
+        x, y, yaw = self.pose()
+        return x, y, yaw + float(self.pose_correction[4]) * float(self.times[k])
+
     def _set_pose(self, correction: np.ndarray) -> None:
-        self.pose_correction = np.asarray(correction, dtype=float).copy()
-        p = self.pose()
-        self.field_to_robot = [np.linalg.inv(pose_robot_to_field(o.shot, p)) for o in self.observations]
+        c = np.zeros(5)
+        c[:len(correction)] = np.asarray(correction, dtype=float)
+        self.pose_correction = c
+        self.field_to_robot = [np.linalg.inv(pose_robot_to_field(o.shot, self.pose_of(k)))
+                               for k, o in enumerate(self.observations)]
 
     def offsets(self, x: np.ndarray) -> dict[str, float]:
-        """The chain offsets of a parameter vector (names..., PoseX, PoseY, PoseYaw); sets the pose."""
+        """The chain offsets of a parameter vector (names..., PoseX, PoseY, PoseYaw[, PoseYawRate]);
+        sets the pose."""
         x = np.asarray(x, dtype=float)
         out = dict(self.fixed)
         for n, v in zip(self.names, x[:len(self.names)], strict=True):
             out[n] = float(v)
-        if x.size == len(self.names) + 3 and np.any(x[len(self.names):] != self.pose_correction):
+        if x.size == self.n_params and np.any(x[len(self.names):] != self.pose_correction[:self.n_pose]):
             self._set_pose(x[len(self.names):])
         return out
 
     def _camera(self, k: int, offsets: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
         """Rotation optical<-robot and camera position in the robot frame."""
         T = pose_camera_to_robot(self.observations[k].shot, offsets)
-        return OPTICAL_FROM_CAMERA @ T[:3, :3].T, T[:3, 3]
+        return OPTICAL_FROM_CAMERA @ T[:3, :3].T, T[:3, 3] + np.array([0.0, 0.0, self.pose_correction[3]])
 
-    def projected_segments(self, k: int, offsets: Mapping[str, float], near: float = 0.05):
-        """The model's segments in image k: (a, b) pixel endpoints of the visible parts."""
+    def projected_segments(self, k: int, offsets: Mapping[str, float], near: float = 0.05, edges: bool = False):
+        """The model's line centres in image k: (a, b) pixel endpoints of their visible parts;
+        with `edges`, also the images (a, b) of the two edges' lines (w/2 either side)."""
         o = self.observations[k]
         R, c = self._camera(k, offsets)
         F = self.field_to_robot[k]
@@ -184,16 +229,55 @@ class LineProblem:
         B = np.where((zb < near)[:, None], A + ((near - A[:, 2]) / np.where(np.abs(B[:, 2] - A[:, 2]) < 1e-12, 1e-12,
                                                                                B[:, 2] - A[:, 2]))[:, None] * (B - A), B)
         K = o.intrinsics
-        pa = np.column_stack([K.fx * A[:, 0] / A[:, 2] + K.cx, K.fy * A[:, 1] / A[:, 2] + K.cy])
-        pb = np.column_stack([K.fx * B[:, 0] / B[:, 2] + K.cx, K.fy * B[:, 1] / B[:, 2] + K.cy])
-        return pa, pb
 
-    def distances(self, k: int, offsets: Mapping[str, float], pixels: np.ndarray | None = None) -> np.ndarray:
-        pa, pb = self.projected_segments(k, offsets)
-        px = self.observations[k].pixels[self.masks[k]] if pixels is None else pixels
+        def proj(P: np.ndarray) -> np.ndarray:
+            z = np.maximum(P[:, 2], 1e-6)
+            return np.column_stack([K.fx * P[:, 0] / z + K.cx, K.fy * P[:, 1] / z + K.cy])
+
+        if not edges:
+            return proj(A), proj(B)
+        N = (self.seg_n[keep] @ F[:3, :3].T) @ R.T
+        return proj(A), proj(B), (proj(A + N), proj(B + N)), (proj(A - N), proj(B - N))
+
+    def distances(self, k: int, offsets: Mapping[str, float], pixels: np.ndarray | None = None,
+                  vertical: np.ndarray | None = None) -> np.ndarray:
+        """Pixel residual of each line point: its distance to the nearest model line, where a
+        line's position is the middle between its two projected edges (a detected point is the
+        centre of a white run; on near lines that lies below the projected centre line -
+        perspective) and a point beyond a line's ends counts that distance as well. With the
+        scan direction of each point (column / row) the middle is taken along the scan line,
+        as the detector measures it, and scaled to a perpendicular distance; without, it is the
+        mean of the perpendicular distances to the two edges. The minimum over the lines keeps
+        the residual continuous when the nearest line changes."""
+        o = self.observations[k]
+        if pixels is None:
+            px = o.pixels[self.masks[k]]
+            vertical = None if o.vertical is None else o.vertical[self.masks[k]]
+        else:
+            px = pixels
+        pa, pb, (e1a, e1b), (e2a, e2b) = self.projected_segments(k, offsets, edges=True)
         if len(pa) == 0:
             return np.full(len(px), 1e3)
-        return point_segment_distances(px, pa, pb).min(axis=1)
+        ab = pb - pa
+        L2 = np.maximum(np.einsum("sk,sk->s", ab, ab), 1e-12)
+        t = (np.einsum("nsk,sk->ns", px[:, None, :] - pa[None], ab)) / L2
+        beyond = np.maximum(np.maximum(-t, t - 1.0), 0.0) * np.sqrt(L2)
+
+        def edge(ea: np.ndarray, eb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            d = eb - ea
+            n = np.column_stack([-d[:, 1], d[:, 0]]) / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
+            return np.einsum("nsk,sk->ns", px[:, None, :] - ea[None], n), n
+
+        s1, n1 = edge(e1a, e1b)
+        s2, n2 = edge(e2a, e2b)
+        mid = 0.5 * (s1 + s2)
+        if vertical is not None:
+            c1 = np.where(vertical[:, None], n1[None, :, 1], n1[None, :, 0])
+            c2 = np.where(vertical[:, None], n2[None, :, 1], n2[None, :, 0])
+            ok = (np.abs(c1) > 0.2) & (np.abs(c2) > 0.2) & (c1 * c2 > 0)
+            c1, c2 = np.where(ok, c1, 1.0), np.where(ok, c2, 1.0)
+            mid = np.where(ok, 0.25 * (s1 / c1 + s2 / c2) * (c1 + c2), mid)
+        return np.hypot(mid, beyond).min(axis=1)
 
     def residuals(self, x: np.ndarray) -> np.ndarray:
         self.evaluations += 1
@@ -221,7 +305,7 @@ class LineProblem:
             ok = np.isfinite(g[:, 0])
             d = np.hypot(g[:, 0], g[:, 1])
             ok &= d > OWN_BODY_M
-            G = np.column_stack([g, np.zeros(len(g)), np.ones(len(g))]) @ pose_robot_to_field(o.shot, self.pose()).T
+            G = np.column_stack([g, np.zeros(len(g)), np.ones(len(g))]) @ pose_robot_to_field(o.shot, self.pose_of(k)).T
             ok &= f.inside(G[:, :2], margin=f.border)
             self.masks[k] = ok
 
@@ -258,7 +342,9 @@ class LineCalibration:
     rms_px_after: float
     points_used: int
     shots_used: int
-    pose_correction: tuple[float, float, float] = (0.0, 0.0, 0.0)  # fitted actual - stated pose [m, m, rad]
+    pose_correction: tuple[float, float, float] = (0.0, 0.0, 0.0)  # fitted actual - stated mean pose [m, m, rad]
+    yaw_drift: float | None = None  # fitted yaw drift of the robot during the collection [rad/s]
+    height_error: float = 0.0  # fitted camera height error (actual - modelled) [m]
     shots_without_lines: list[str] = field(default_factory=list)
     evaluations: int = 0
 
@@ -273,7 +359,7 @@ def _split(problem: LineProblem, offsets: Mapping[str, float], judge: Mapping[st
     d_all, near, far = [], [], []
     for k, o in enumerate(problem.observations):
         px = o.pixels[problem.masks[k]]
-        d = problem.distances(k, offsets, px)
+        d = problem.distances(k, offsets, px, None if o.vertical is None else o.vertical[problem.masks[k]])
         g = problem.ground_points(k, judge, px)
         r = np.hypot(g[:, 0], g[:, 1])
         d_all.append(d)
@@ -298,7 +384,7 @@ def observability(problem: LineProblem, x: np.ndarray, noise_px: float) -> Obser
         cov = np.full((len(x), len(x)), np.inf)
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
     corr = cov / np.maximum(np.outer(std, std), 1e-300)
-    names = problem.names + POSE
+    names = problem.names + problem.pose_names
     partner = {}
     for i, n in enumerate(names):
         c = np.abs(corr[i].copy())
@@ -308,7 +394,7 @@ def observability(problem: LineProblem, x: np.ndarray, noise_px: float) -> Obser
     sv = np.linalg.svd(J, compute_uv=False)
     if sv.size and sv[-1] < 1e-9 * max(sv[0], 1e-12):
         std = np.where(std < 1e-6, np.inf, std)
-    return Observability({n: float(s if n in ("PoseX", "PoseY") else math.degrees(s))
+    return Observability({n: float(s if n in ("PoseX", "PoseY", "PoseZ") else math.degrees(s))
                           for n, s in zip(names, std, strict=True)}, partner, noise_px)
 
 
@@ -362,10 +448,10 @@ def build_line_observations(shot_set, detector: LineDetectorParams | None = None
             rgb = img[..., ::-1]
         if rgb.shape[:2] != (intr.height, intr.width):
             raise InputError(f"{shot.image}: image is {rgb.shape[1]}x{rgb.shape[0]}, the set says {intr.width}x{intr.height}")
-        px = detect_line_points(rgb, detector)
+        px, vertical = detect_line_scans(rgb, detector)
         if len(px) == 0:
             empty.append(shot.image)
-        obs.append(LineObservation(k, shot, intr, px))
+        obs.append(LineObservation(k, shot, intr, px, vertical))
     return obs, empty
 
 
@@ -380,9 +466,7 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
         observations, empty = build_line_observations(shot_set)
     else:
         empty = [o.shot.image for o in observations if len(o.pixels) == 0]
-    observations = [LineObservation(o.index, o.shot, o.intrinsics,
-                                    o.pixels[np.linspace(0, len(o.pixels) - 1, MAX_FIT_POINTS_PER_SHOT).astype(int)]
-                                    if len(o.pixels) > MAX_FIT_POINTS_PER_SHOT else o.pixels) for o in observations]
+    observations = [o.thinned(MAX_FIT_POINTS_PER_SHOT) for o in observations]
     cams_needed = {n.rsplit("_", 1)[1] for n in names if n.startswith("Camera")}
     problem = LineProblem(observations, fld, shot_set.robot_pose, names)
     for cam in sorted(cams_needed):
@@ -398,13 +482,17 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
         if counts.get(cam, 0) < MIN_POINTS_PER_CAMERA:
             raise InputError(f"field-line calibration: {counts.get(cam, 0)} usable line points in the {cam} camera "
                              f"(at least {MIN_POINTS_PER_CAMERA}: too few samples, or no lines visible)")
-    x0 = np.array([init[n] for n in names] + [0.0, 0.0, 0.0])
+    npose = problem.n_pose
+    x0 = np.array([init[n] for n in names] + [0.0] * npose)
     bound = math.radians(BOUND_DEG)
-    pb = np.array([2 * MAX_POSE_M, 2 * MAX_POSE_M, math.radians(2 * MAX_POSE_DEG)])
+    span = float(np.ptp(problem.times)) if problem.fit_drift else 1.0
+    pb = np.array([2 * MAX_POSE_M, 2 * MAX_POSE_M, math.radians(2 * MAX_POSE_DEG), MAX_HEIGHT_M,
+                   math.radians(2 * MAX_POSE_DEG) / span])[:npose]
     lo = np.concatenate([np.full(len(names), -bound), -pb])
     hi = np.concatenate([np.full(len(names), bound), pb])
     x0 = np.clip(x0, lo + 1e-9, hi - 1e-9)
-    res = least_squares(problem.residuals, x0, bounds=(lo, hi), loss="soft_l1", f_scale=1.0, x_scale=0.01,
+    xs = np.concatenate([np.full(len(names), 0.01), [0.01, 0.01, 0.01, 0.001, 0.01 / span][:npose]])
+    res = least_squares(problem.residuals, x0, bounds=(lo, hi), loss="soft_l1", f_scale=1.0, x_scale=xs,
                         diff_step=1e-6, max_nfev=200)
     x = res.x
     for _ in range(2):  # drop outliers, refit
@@ -417,35 +505,40 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
         for k in range(len(problem.observations)):
             idx = np.flatnonzero(problem.masks[k])
             problem.masks[k][idx[d[k] > cut]] = False
-        res = least_squares(problem.residuals, x, bounds=(lo, hi), loss="soft_l1", f_scale=1.0, x_scale=0.01,
+        res = least_squares(problem.residuals, x, bounds=(lo, hi), loss="soft_l1", f_scale=1.0, x_scale=xs,
                             diff_step=1e-6, max_nfev=200)
         x = res.x
-    r = problem.residuals(x)
+    off = problem.offsets(x)
+    r = np.concatenate([problem.distances(k, off) for k in range(len(problem.observations))])
     noise = max(float(np.sqrt(np.mean(r**2))) if r.size else 1.0, 0.05)
     ob = observability(problem, x, noise)
     # points are not independent along a line (neighbouring scan lines see the same edge):
     # the standard deviations are a lower bound; judged against MAX_STD_DEG
     bad = [n for n, s in ob.std_deg.items() if n not in POSE and not (s <= MAX_STD_DEG)]
-    dx, dy, dyaw = (float(v) for v in x[len(names):])
-    moved = math.hypot(dx, dy) > MAX_POSE_M
+    dx, dy, dyaw, dz = (float(v) for v in x[len(names):len(names) + 4])
+    drift = float(x[len(names) + 4]) if problem.fit_drift else None
+    turned = 0.0 if drift is None else abs(math.degrees(drift)) * span  # over the collection
+    moved = math.hypot(dx, dy) > MAX_POSE_M or turned > MAX_POSE_DEG
     if bad and not moved and noise <= MAX_RMS_PX:  # fits well, but does not determine some parameters
         raise InputError("field-line calibration: the shots do not determine " + ", ".join(
             f"{n} (std {ob.std_deg[n]:.2f} deg, correlated {ob.correlated_with[n][1]:+.2f} with {ob.correlated_with[n][0]})"
             for n in bad) + " - a degenerate parameter set; choose fewer parameters (--params bhuman6 or hulks9)")
     if moved or abs(math.degrees(dyaw)) > MAX_POSE_DEG or noise > MAX_RMS_PX or bad:
         raise InputError(f"field-line calibration: the lines do not fit the field {fld.name} at the stated pose "
-                         f"(best fit moves the robot by {math.hypot(dx, dy):.2f} m and {math.degrees(dyaw):+.1f} deg, "
+                         f"(best fit moves the robot by {math.hypot(dx, dy):.2f} m and {math.degrees(dyaw):+.1f} deg"
+                         + (f", turning {turned:.1f} deg during the collection" if drift is not None else "") + ", "
                          f"RMS {noise:.1f} px): the robot is not at the stated pose (robot_pose in the shot set), or the "
                          f"parameter set cannot represent this robot's offsets (try --params hulks9)")
     final = problem.offsets(x)
     fitted_pose = problem.pose_correction.copy()
-    problem._set_pose(np.zeros(3))  # before: stated pose, no offsets
+    problem._set_pose(np.zeros(5))  # before: stated pose, no offsets
     before = _split(problem, zero, final)
     problem._set_pose(fitted_pose)
     after = _split(problem, final, final)
     return LineCalibration(names, {n: final[n] for n in PARAMS}, ob, before[1], after[1], before[2], after[2],
                            float(before[0]), float(after[0]), int(sum(m.sum() for m in problem.masks)),
-                           len(problem.observations), pose_correction=(dx, dy, dyaw), shots_without_lines=empty,
+                           len(problem.observations), pose_correction=(dx, dy, dyaw), yaw_drift=drift, height_error=dz,
+                           shots_without_lines=empty,
                            evaluations=problem.evaluations)
 
 
