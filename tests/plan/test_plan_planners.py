@@ -357,6 +357,31 @@ def test_compiled_kernels_agree_with_the_generic_code():
         np.testing.assert_allclose(shortcut(fast.raw_path, w), shortcut(fast.raw_path, ref), atol=1e-9)
 
 
+def test_compiled_replans_with_cache_agree_with_the_generic_code():
+    """Replans with the waypoint cache (replay chain, previous-path winding, hysteresis) and the
+    obstacle-memory-free checker: the compiled path (naokit.plan.rrt_disc) must grow the same
+    trees and choose the same paths as the numpy loop, replan after replan."""
+    from naokit.plan.replan import WaypointCache
+
+    cfg = PlanConfig()
+    scenes = [s for s in generate(40, 17, "cluttered") if is_blocked(s, cfg)][:6]
+    for i, sc in enumerate(scenes):
+        w = DiscWorld.from_scene(sc, cfg.clearance)
+        ref = _Delegate(w)
+        caches = [WaypointCache.from_config(cfg), WaypointCache.from_config(cfg)]
+        rngs = [np.random.default_rng(i), np.random.default_rng(i)]
+        jr = np.random.default_rng([i, 7])
+        for r in range(4):
+            goal = sc.goal if r == 0 else jitter_goal(sc, jr, 0.05, cfg).goal
+            fast = RRTPlanner(cfg).solve(w, sc.start, goal, rngs[0], caches[0])
+            slow = RRTPlanner(cfg).solve(ref, sc.start, goal, rngs[1], caches[1])
+            assert fast.found and slow.found and fast.iterations == slow.iterations
+            np.testing.assert_allclose(fast.tree, slow.tree, atol=1e-9)
+            np.testing.assert_allclose(fast.path, slow.path, atol=1e-9)
+            np.testing.assert_allclose(fast.spline, slow.spline, atol=1e-9)
+            assert fast.spline_free == slow.spline_free
+
+
 def test_compiled_cubic_spline_is_scipys_not_a_knot_interpolant():
     from scipy.interpolate import make_interp_spline
 

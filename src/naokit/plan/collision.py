@@ -21,37 +21,32 @@ from numba import njit
 from naokit.plan.scene import Scene
 
 # ---------------------------------------------------------------- compiled kernels
-# The tests are loops with an early exit per segment (the first disc that blocks it ends the
-# work), compiled with numba: the numpy form computes every segment against every disc and
-# pays ~15 array operations of call overhead per query, which dominated the RRT's time.
+# One segment test (`_segment_free_kernel`: the box, then the closest point to each centre,
+# `_hits_disc`, with an early exit at the first disc that blocks) serves every batch form
+# (segments, fans, polylines) and the smoothing and RRT kernels; compiled with numba because the
+# numpy form computes every segment against every disc and pays ~15 array operations of call
+# overhead per query, which dominated the RRT's time.
+
+
+@njit(cache=True, nogil=True)
+def _hits_disc(ax, ay, dx, dy, dd, cx, cy, r2):  # pragma: no cover - compiled
+    """The segment from (ax, ay) along (dx, dy) (dd = its squared length, 1 for a point) passes
+    strictly inside the disc at (cx, cy) of squared radius r2: its closest point to the centre."""
+    qx, qy = cx - ax, cy - ay
+    t = (qx * dx + qy * dy) / dd
+    if t < 0.0:
+        t = 0.0
+    elif t > 1.0:
+        t = 1.0
+    ex, ey = qx - t * dx, qy - t * dy
+    return ex * ex + ey * ey < r2
 
 
 @njit(cache=True, nogil=True)
 def _segments_free_kernel(a, b, cx, cy, r2, x0, x1, y0, y1):  # pragma: no cover - compiled
-    n = a.shape[0]
-    out = np.empty(n, dtype=np.bool_)
-    for i in range(n):
-        ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
-        if not (x0 <= ax <= x1 and x0 <= bx <= x1 and y0 <= ay <= y1 and y0 <= by <= y1):
-            out[i] = False
-            continue
-        dx, dy = bx - ax, by - ay
-        dd = dx * dx + dy * dy
-        if dd == 0.0:
-            dd = 1.0
-        free = True
-        for j in range(cx.shape[0]):
-            qx, qy = cx[j] - ax, cy[j] - ay
-            t = (qx * dx + qy * dy) / dd
-            if t < 0.0:
-                t = 0.0
-            elif t > 1.0:
-                t = 1.0
-            ex, ey = qx - t * dx, qy - t * dy
-            if ex * ex + ey * ey < r2[j]:
-                free = False
-                break
-        out[i] = free
+    out = np.empty(a.shape[0], dtype=np.bool_)
+    for i in range(a.shape[0]):
+        out[i] = _segment_free_kernel(a[i, 0], a[i, 1], b[i, 0], b[i, 1], cx, cy, r2, x0, x1, y0, y1)
     return out
 
 
@@ -81,16 +76,21 @@ def _segment_free_kernel(ax, ay, bx, by, cx, cy, r2, x0, x1, y0, y1):  # pragma:
     if dd == 0.0:
         dd = 1.0
     for j in range(cx.shape[0]):
-        qx, qy = cx[j] - ax, cy[j] - ay
-        t = (qx * dx + qy * dy) / dd
-        if t < 0.0:
-            t = 0.0
-        elif t > 1.0:
-            t = 1.0
-        ex, ey = qx - t * dx, qy - t * dy
-        if ex * ex + ey * ey < r2[j]:
+        if _hits_disc(ax, ay, dx, dy, dd, cx[j], cy[j], r2[j]):
             return False
     return True
+
+
+@njit(cache=True, nogil=True)
+def _blocking_kernel(ax, ay, bx, by, cx, cy, r2):  # pragma: no cover - compiled
+    dx, dy = bx - ax, by - ay
+    dd = dx * dx + dy * dy
+    if dd == 0.0:
+        dd = 1.0
+    out = np.empty(cx.shape[0], dtype=np.bool_)
+    for j in range(cx.shape[0]):
+        out[j] = _hits_disc(ax, ay, dx, dy, dd, cx[j], cy[j], r2[j])
+    return out
 
 
 @njit(cache=True, nogil=True)
@@ -111,21 +111,29 @@ class DiscWorld:
     """Inflated obstacle discs (k of them) and the box the robot's centre may use."""
 
     def __init__(self, obstacles: np.ndarray, bounds: tuple[float, float, float, float], inflate: float):
-        obs = np.asarray(obstacles, dtype=float).reshape(-1, 3)
-        self.centers = obs[:, :2].copy()
+        obs = np.array(obstacles, dtype=float).reshape(-1, 3)  # an own copy
+        self.centers = obs[:, :2]
         self.radii = obs[:, 2] + float(inflate)
         self.radii2 = self.radii**2
-        self.bounds = tuple(float(b) for b in bounds)
-        self.lo = np.array([self.bounds[0], self.bounds[2]])
-        self.hi = np.array([self.bounds[1], self.bounds[3]])
-        self._kx = np.ascontiguousarray(self.centers[:, 0])
-        self._ky = np.ascontiguousarray(self.centers[:, 1])
-        self._kr2 = np.ascontiguousarray(self.radii2)
+        x0, x1, y0, y1 = bounds
+        self.bounds = (float(x0), float(x1), float(y0), float(y1))
+        # the kernels' contiguous columns
+        self._kx, self._ky, self._kr2 = obs[:, 0].copy(), obs[:, 1].copy(), self.radii2
 
     @classmethod
     def from_scene(cls, scene: Scene, clearance: float = 0.0, obstacles: np.ndarray | None = None) -> DiscWorld:
         obs = scene.obstacle_array() if obstacles is None else obstacles
         return cls(obs, scene.field.bounds(scene.robot_radius), scene.robot_radius + clearance)
+
+    @property
+    def lo(self) -> np.ndarray:
+        """(xmin, ymin) [m] of the box the robot's centre may use."""
+        return np.array([self.bounds[0], self.bounds[2]])
+
+    @property
+    def hi(self) -> np.ndarray:
+        """(xmax, ymax) [m]."""
+        return np.array([self.bounds[1], self.bounds[3]])
 
     @property
     def k(self) -> int:
@@ -178,15 +186,8 @@ class DiscWorld:
 
     def blocking(self, a, b) -> np.ndarray:
         """Indices of the inflated discs the segment a -> b passes through."""
-        if self.k == 0:
-            return np.zeros(0, dtype=int)
-        a = np.asarray(a, dtype=float)[:2]
-        b = np.asarray(b, dtype=float)[:2]
-        d = b - a
-        dd = float(d @ d) or 1.0
-        t = np.clip(((self.centers - a) @ d) / dd, 0.0, 1.0)
-        diff = self.centers - (a + t[:, None] * d)
-        return np.nonzero((diff * diff).sum(-1) < self.radii2)[0]
+        return np.nonzero(_blocking_kernel(float(a[0]), float(a[1]), float(b[0]), float(b[1]), self._kx, self._ky,
+                                           self._kr2))[0]
 
 
 @njit(cache=True, nogil=True)

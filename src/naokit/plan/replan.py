@@ -16,13 +16,31 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from naokit.plan.collision import DiscWorld, resample_segments
 from naokit.plan.config import PlanConfig
 from naokit.plan.result import PlanResult
 from naokit.plan.rrt import RRTPlanner
 from naokit.plan.scene import Scene
+
+
+@njit(cache=True, nogil=True)
+def _keep_kernel(known, perceived, rx, ry, min_view, match):  # pragma: no cover - compiled
+    """Known obstacles to keep: not matched by a perceived one (centre within `match`) and with
+    the edge closer than `min_view` to the robot at (rx, ry)."""
+    keep = np.empty(known.shape[0], dtype=np.bool_)
+    for i in range(known.shape[0]):
+        seen = False
+        for j in range(perceived.shape[0]):
+            if math.hypot(known[i, 0] - perceived[j, 0], known[i, 1] - perceived[j, 1]) < match:
+                seen = True
+                break
+        keep[i] = not seen and math.hypot(known[i, 0] - rx, known[i, 1] - ry) - known[i, 2] < min_view
+    return keep
 
 
 class ObstacleMemory:
@@ -36,16 +54,11 @@ class ObstacleMemory:
     def update(self, perceived: np.ndarray, robot_xy) -> np.ndarray:
         """Merge this frame's perceived obstacles with remembered close ones; returns the plan's set."""
         perceived = np.asarray(perceived, dtype=float).reshape(-1, 3)
-        robot = np.asarray(robot_xy, dtype=float)[:2]
         k = self.known
         if len(k):
-            if len(perceived):
-                d = np.hypot(k[:, None, 0] - perceived[None, :, 0], k[:, None, 1] - perceived[None, :, 1])
-                seen = d.min(axis=1) < self.match_distance
-            else:
-                seen = np.zeros(len(k), dtype=bool)
-            close = np.hypot(k[:, 0] - robot[0], k[:, 1] - robot[1]) - k[:, 2] < self.min_view_distance
-            perceived = np.vstack([perceived, k[~seen & close]])
+            keep = _keep_kernel(k, np.ascontiguousarray(perceived), float(robot_xy[0]), float(robot_xy[1]),
+                                self.min_view_distance, self.match_distance)
+            perceived = np.vstack([perceived, k[keep]])
         self.known = perceived
         return perceived
 

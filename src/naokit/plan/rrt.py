@@ -1,8 +1,9 @@
 """RRT path planning as in report 6.1, made fast enough for Python.
 
-Why one file over 500 lines: the numpy batch loop and the dispatch to its compiled twin
-(`rrt_kernels`, numba) are kept side by side, so that a test can check they grow the same tree;
-splitting them would hide that they must stay in step.
+This module is the algorithm over any validity checker (numpy batch loop). For the common case -
+the 2-D RRT in a `DiscWorld` with linear nearest-neighbour scan - `solve` runs its compiled twin
+`naokit.plan.rrt_disc` (numba kernels of `naokit.plan.rrt_kernels`): the same random numbers,
+tree and path in a few compiled calls; a test checks that both grow the same tree.
 
 The algorithm is the report's (Figure 6.6): the tree starts at the start pose; `getTarget`
 returns the goal with probability p, a waypoint of the previous path with probability q
@@ -61,7 +62,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from naokit.plan.collision import DiscWorld, polyline_length
+from naokit.plan import rrt_disc
+from naokit.plan.collision import polyline_length
 from naokit.plan.config import PlanConfig
 from naokit.plan.headings import optimise_headings
 from naokit.plan.homotopy import same_sides
@@ -151,17 +153,19 @@ class RRTPlanner:
         cfg = self.cfg
         rng = rng if rng is not None else self.rng
         s3, g3 = _pose3(start), _pose3(goal)
-        for pose, what, st in ((s3, "start", PlanStatus.INVALID_START), (g3, "goal", PlanStatus.INVALID_GOAL)):
-            msg = point_problem(checker, pose, what)
-            if msg:
-                return failed(self.name, st, s3, 0, (time.perf_counter() - t0) * 1e3, msg)
+        if not checker.points_free(np.array([s3[:2], g3[:2]])).all():
+            for pose, what, st in ((s3, "start", PlanStatus.INVALID_START), (g3, "goal", PlanStatus.INVALID_GOAL)):
+                msg = point_problem(checker, pose, what)
+                if msg:
+                    return failed(self.name, st, s3, 0, (time.perf_counter() - t0) * 1e3, msg)
         D = 3 if self.rotation_aware else 2
         st_, gl_ = np.asarray(s3)[:D], np.asarray(g3)[:D]
         use = None
         if cache is not None and cfg.cache_probability > 0:
             cache.forget_if_goal_moved(gl_)
             use = cache if cache.waypoints is not None else None
-        out = self._search(checker, st_, gl_, rng, use)
+        disc = rrt_disc.applies(self, checker)
+        out = (rrt_disc.search if disc else RRTPlanner._search)(self, checker, st_, gl_, rng, use)
         if out is None:
             iters, restarts = self._last_iters, self._last_restarts
             return failed(self.name, PlanStatus.TIMEOUT, s3, iters, (time.perf_counter() - t0) * 1e3,
@@ -172,6 +176,8 @@ class RRTPlanner:
             path = self._with_headings(path)
         if cache is not None and cfg.cache_probability > 0:
             cache.update(path, gl_)
+        if disc:
+            return rrt_disc.finish(self, checker, raw, path, iters, restarts, tree, parents, s3, g3, t0)
         return self._finish(raw, path, iters, restarts, tree, parents, checker, s3, g3, t0)
 
     def _finish(self, raw, path, iters, restarts, tree, parents, checker, s3, g3, t0) -> PlanResult:
@@ -221,9 +227,7 @@ class RRTPlanner:
                 it += max(L, 1)
                 if L:
                     tree.insert(cache[:L], np.concatenate([[0], np.arange(tree.n, tree.n + L - 1)]))
-            if tree.fast:
-                it = tree.search_compiled(rng, it, p, q, cache, lo, span, prev is not None)
-            while not tree.fast and it < cfg.max_iterations and not (tree.cand_idx and tree.same_found):
+            while it < cfg.max_iterations and not (tree.cand_idx and tree.same_found):
                 # getTarget for the whole batch from one draw U (K, 4): U[:, 0] chooses goal (< p),
                 # cache waypoint (< p + q, index from U[:, 1]) or a uniform point (U[:, 1:3];
                 # U[:, 3] the heading of the rotation-aware variant)
@@ -262,22 +266,6 @@ class RRTPlanner:
             self._last_iters, self._last_restarts = total_it, restart
         return None
 
-    def _select_compiled(self, tree: _Tree, goal, world, prev):
-        """`_select` in compiled code (`naokit.plan.rrt_kernels.select_kernel`, same rules)."""
-        from naokit.plan.rrt_kernels import select_kernel
-        from naokit.plan.smooth_kernels import ALPHAS
-
-        cfg = self.cfg
-        ci, cc, cs, csame = tree.cand_arrays
-        order = np.argsort(cc, kind="stable")[:8]
-        sw = cs[order]
-        sigs = np.rint((sw - sw[0]) / (2 * np.pi)).astype(np.int64)
-        x0, x1, y0, y1 = world.bounds
-        return select_kernel(tree.nodes, tree.parents, ci[order], csame[order], sigs, float(goal[0]),
-                             float(goal[1]), cfg.max_extension, cfg.shortcut, cfg.optimize_passes, ALPHAS,
-                             prev is not None, cfg.cache_switch_margin, world._kx, world._ky, world._kr2,
-                             x0, x1, y0, y1)
-
     def _select(self, tree: _Tree, goal, world, prev):
         """Best candidate per side class; shortest wins (hysteresis towards `prev`).
 
@@ -285,8 +273,6 @@ class RRTPlanner:
         class's cheapest branch is shortcut (cheap); only the classes whose shortcut length is
         within 4 % of the best (at most two) are also tightened (the costly optimisation)."""
         cfg = self.cfg
-        if tree.fast and not cfg.flip_detours:
-            return self._select_compiled(tree, goal, world, prev)
         order = np.argsort(tree.cand_cost)[:8].tolist()
         reps: list[list] = []  # [raw, path, cost, same-as-prev]
         have_same = prev is None
@@ -298,7 +284,7 @@ class RRTPlanner:
             if sig in seen:
                 continue
             seen.add(sig)
-            if tree.fast:
+            if getattr(tree, "fast", False):  # a tree of naokit.plan.rrt_disc
                 from naokit.plan.rrt_kernels import branch_kernel
 
                 raw = branch_kernel(tree.nodes, tree.parents, tree.cand_idx[o], float(goal[0]), float(goal[1]),
@@ -349,12 +335,7 @@ class _Tree:
     def __init__(self, planner: RRTPlanner, world: ValidityChecker, start, goal, cap: int, prev):
         D = len(start)
         self.planner, self.world, self.goal = planner, world, goal
-        # the compiled batch loop (rrt_kernels) for the 2-D RRT in a DiscWorld with linear scan;
-        # its arrays start small and grow (search_compiled), the numpy loop's are preallocated
-        self.fast = (isinstance(world, DiscWorld) and not planner.rotation_aware
-                     and planner.cfg.nearest == "linear")
-        if self.fast:
-            cap = min(cap, 1 + (cap - planner.cfg.max_iterations) + 16 * planner.cfg.batch_size)
+        self.fast = False
         self.nodes = np.empty((cap, D))
         self.parents = np.full(cap, -1, dtype=int)
         self.cost = np.zeros(cap)
@@ -366,7 +347,7 @@ class _Tree:
         self.ang[0] = _angles(start[None], C)[0]
         self.ang_goal = _angles(goal[None], C)[0]
         self.nn = None
-        if not planner.rotation_aware and not self.fast:
+        if not planner.rotation_aware:
             self.nn = make_nearest(planner.cfg.nearest, 2, cap)
             self.nn.add(start[None, :2])
         self.cand_cost: list[float] = []
@@ -380,53 +361,6 @@ class _Tree:
             prev_sweep = _wrap(np.diff(a, axis=0)).sum(axis=0)
             # loop: candidate, goal -> prev goal, prev reversed, prev start -> start
             self.prev_ref = prev_sweep - _wrap(a[-1] - self.ang_goal) - _wrap(self.ang[0] - a[0])
-
-    def _grow(self, cap: int) -> None:
-        for name in ("nodes", "parents", "cost", "ang", "sweep"):
-            a = getattr(self, name)
-            b = np.empty((cap,) + a.shape[1:], dtype=a.dtype)
-            b[: self.n] = a[: self.n]
-            setattr(self, name, b)
-
-    def search_compiled(self, rng, it: int, p: float, q: float, cache, lo, span, has_prev: bool) -> int:
-        """The batch loop in compiled code (`naokit.plan.rrt_kernels.search_kernel`: the same
-        getTarget draws, extension and stop rules as the numpy loop), 8 batches per call."""
-        from naokit.plan.rrt_kernels import search_kernel
-
-        w, cfg = self.world, self.planner.cfg
-        K, k = cfg.batch_size, len(self.C)
-        B = 8
-        cap = len(self.cand_idx) + B * K
-        ci, cc = np.empty(cap, dtype=np.int64), np.empty(cap)
-        cs, csame = np.empty((cap, k)), np.empty(cap, dtype=np.bool_)
-        m0 = len(self.cand_idx)
-        if m0:
-            ci[:m0], cc[:m0], csame[:m0] = self.cand_idx, self.cand_cost, self.cand_same
-            cs[:m0] = np.array(self.cand_sweep).reshape(m0, k)
-        ref = self.prev_ref if self.prev_ref is not None else np.zeros(k)
-        cache2 = np.ascontiguousarray(cache[:, :2]) if cache is not None and q > 0 else np.zeros((0, 2))
-        x0, x1, y0, y1 = w.bounds
-        m, same = m0, self.same_found
-        while True:
-            if len(self.nodes) < self.n + B * K:
-                self._grow(self.n + 2 * B * K)
-            if len(ci) < m + B * K:
-                grow = m + B * K
-                ci, cc = np.resize(ci, grow), np.resize(cc, grow)
-                cs, csame = np.resize(cs, (grow, k)), np.resize(csame, grow)
-            U = rng.random((B * K, 4))
-            self.n, it, m, same, stopped = search_kernel(
-                self.nodes, self.parents, self.cost, self.ang, self.sweep, self.n, U, K, p, q, cache2,
-                lo[0], lo[1], span[0], span[1], cfg.max_extension, float(self.goal[0]), float(self.goal[1]),
-                self.ang_goal, ref, has_prev, cfg.goal_connect, w._kx, w._ky, w._kr2, x0, x1, y0, y1,
-                it, cfg.min_iterations, cfg.cache_search_iterations, cfg.max_iterations, m, same, ci, cc, cs, csame)
-            if stopped:
-                break
-        self.cand_idx, self.cand_cost = ci[:m].tolist(), cc[:m].tolist()
-        self.cand_sweep, self.cand_same = list(cs[:m]), csame[:m].tolist()
-        self.cand_arrays = (ci[:m], cc[:m], cs[:m], csame[:m])
-        self.same_found = bool(same)
-        return it
 
     def add_candidates(self, idx: np.ndarray) -> None:
         """Nodes `idx` see the goal: record cost to goal, side sweep, same-sides-as-previous."""

@@ -17,13 +17,68 @@ import math
 import numpy as np
 from numba import njit
 
+from naokit.plan.collision import _length_kernel as _length
 from naokit.plan.collision import _segment_free_kernel
 from naokit.plan.smooth_kernels import shortcut_kernel, tighten2d_kernel
+from naokit.plan.spline import _samples_2d_kernel
 
 
 @njit(cache=True, nogil=True)
 def _wrap1(a):  # pragma: no cover - compiled
     return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+@njit(cache=True, nogil=True)
+def _add_node(nodes, parents, cost, ang, sweep, n, par, qx, qy, cx, cy):  # pragma: no cover - compiled
+    """Node n at (qx, qy) below node `par`, with its cost. Its bearings from the obstacle centres
+    and its winding are computed when a goal candidate needs them (`_wind`): most nodes never
+    lead to a candidate, and the bearings (k atan2 per node) were most of the loop's time."""
+    nodes[n, 0], nodes[n, 1] = qx, qy
+    parents[n] = par
+    cost[n] = cost[par] + math.hypot(qx - nodes[par, 0], qy - nodes[par, 1])
+    if cx.shape[0]:
+        sweep[n, 0] = np.nan  # not wound yet
+
+
+@njit(cache=True, nogil=True)
+def _wind(nodes, parents, ang, sweep, n, cx, cy):  # pragma: no cover - compiled
+    """Bearings `ang[n]` and accumulated winding `sweep[n]` of node n (and of its ancestors that
+    lack them): sweep = parent's sweep + the wrapped change of bearing, as `rrt._Tree.insert`."""
+    if cx.shape[0] == 0:
+        return
+    while sweep[n, 0] != sweep[n, 0]:
+        u = n  # the highest ancestor not wound yet (its parent is)
+        while sweep[parents[u], 0] != sweep[parents[u], 0]:
+            u = parents[u]
+        par = parents[u]
+        for c in range(cx.shape[0]):
+            a = math.atan2(nodes[u, 1] - cy[c], nodes[u, 0] - cx[c])
+            ang[u, c] = a
+            sweep[u, c] = sweep[par, c] + _wrap1(a - ang[par, c])
+
+
+@njit(cache=True, nogil=True)
+def _goal_candidate(nodes, parents, cost, ang, sweep, n, ext, gx, gy, ang_goal, prev_ref, has_prev, goal_connect, cx, cy, r2,
+                    x0, x1, y0, y1, cand_idx, cand_cost, cand_sw, cand_same, m):  # pragma: no cover - compiled
+    """If node n sees the goal, record it as goal candidate m (cost to goal, winding of the closed
+    candidate path, same sides as the previous path); returns the new number of candidates."""
+    qx, qy = nodes[n, 0], nodes[n, 1]
+    vis = _segment_free_kernel(gx, gy, qx, qy, cx, cy, r2, x0, x1, y0, y1)
+    if vis and not goal_connect:
+        vis = math.hypot(qx - gx, qy - gy) <= ext
+    if not vis:
+        return m
+    _wind(nodes, parents, ang, sweep, n, cx, cy)
+    cand_idx[m] = n
+    cand_cost[m] = cost[n] + math.hypot(gx - qx, gy - qy)
+    same = has_prev
+    for c in range(cx.shape[0]):
+        s = sweep[n, c] + _wrap1(ang_goal[c] - ang[n, c])
+        cand_sw[m, c] = s
+        if has_prev and abs(s - prev_ref[c]) >= math.pi:
+            same = False
+    cand_same[m] = same
+    return m + 1
 
 
 @njit(cache=True, nogil=True)
@@ -33,7 +88,6 @@ def extend_batch_kernel(nodes, parents, cost, ang, sweep, n, targets, ext, gx, g
     """Extend the tree (arrays filled up to `n`) towards `targets` (K, 2); returns (new n, number
     of goal candidates written into cand_*)."""
     n0 = n
-    k = cx.shape[0]
     m = 0
     for i in range(targets.shape[0]):
         tx, ty = targets[i, 0], targets[i, 1]
@@ -54,29 +108,61 @@ def extend_batch_kernel(nodes, parents, cost, ang, sweep, n, targets, ext, gx, g
         qx, qy = nx + dx * scale, ny + dy * scale
         if not _segment_free_kernel(nx, ny, qx, qy, cx, cy, r2, x0, x1, y0, y1):
             continue
-        nodes[n, 0], nodes[n, 1] = qx, qy
-        parents[n] = best
-        cost[n] = cost[best] + math.hypot(qx - nx, qy - ny)
-        for c in range(k):
-            a = math.atan2(qy - cy[c], qx - cx[c])
-            ang[n, c] = a
-            sweep[n, c] = sweep[best, c] + _wrap1(a - ang[best, c])
-        vis = _segment_free_kernel(gx, gy, qx, qy, cx, cy, r2, x0, x1, y0, y1)
-        if vis and not goal_connect:
-            vis = math.hypot(qx - gx, qy - gy) <= ext
-        if vis:
-            cand_idx[m] = n
-            cand_cost[m] = cost[n] + math.hypot(gx - qx, gy - qy)
-            same = has_prev
-            for c in range(k):
-                s = sweep[n, c] + _wrap1(ang_goal[c] - ang[n, c])
-                cand_sw[m, c] = s
-                if has_prev and abs(s - prev_ref[c]) >= math.pi:
-                    same = False
-            cand_same[m] = same
-            m += 1
+        _add_node(nodes, parents, cost, ang, sweep, n, best, qx, qy, cx, cy)
+        m = _goal_candidate(nodes, parents, cost, ang, sweep, n, ext, gx, gy, ang_goal, prev_ref, has_prev, goal_connect,
+                            cx, cy, r2, x0, x1, y0, y1, cand_idx, cand_cost, cand_sw, cand_same, m)
         n += 1
     return n, m
+
+
+@njit(cache=True, nogil=True)
+def root_kernel(nodes, parents, cost, ang, sweep, sx, sy, gx, gy, cx, cy, ang_goal, prev, prev_ref):  # pragma: no cover
+    """Node 0 = the start (bearings from the obstacle centres, zero winding), the goal's bearings,
+    and, for a previous path `prev` (>= 2 corners), the winding reference of the loop candidate ->
+    goal -> previous goal -> previous path reversed -> previous start -> start (see `_Tree`)."""
+    nodes[0, 0], nodes[0, 1] = sx, sy
+    parents[0] = -1
+    cost[0] = 0.0
+    k = cx.shape[0]
+    for c in range(k):
+        ang[0, c] = math.atan2(sy - cy[c], sx - cx[c])
+        sweep[0, c] = 0.0
+        ang_goal[c] = math.atan2(gy - cy[c], gx - cx[c])
+    np_ = prev.shape[0]
+    for c in range(k):
+        prev_ref[c] = 0.0
+    if np_ < 2:
+        return
+    for c in range(k):
+        a0 = math.atan2(prev[0, 1] - cy[c], prev[0, 0] - cx[c])
+        a = a0
+        s = 0.0
+        for i in range(1, np_):
+            b = math.atan2(prev[i, 1] - cy[c], prev[i, 0] - cx[c])
+            s += _wrap1(b - a)
+            a = b
+        prev_ref[c] = s - _wrap1(a - ang_goal[c]) - _wrap1(ang[0, c] - a0)
+
+
+@njit(cache=True, nogil=True)
+def replay_kernel(nodes, parents, cost, ang, sweep, n, cache, ext, gx, gy, ang_goal, prev_ref, has_prev,
+                  goal_connect, cx, cy, r2, x0, x1, y0, y1, cand_idx, cand_cost, cand_sw, cand_same):  # pragma: no cover
+    """Cache replay: extendTo each cached waypoint (L, 2) in path order for as long as the chain from
+    node 0 stays free (each hangs below the one before); returns (new n, candidates, chain length)."""
+    L = 0
+    ax, ay = nodes[0, 0], nodes[0, 1]
+    for i in range(cache.shape[0]):
+        if not _segment_free_kernel(ax, ay, cache[i, 0], cache[i, 1], cx, cy, r2, x0, x1, y0, y1):
+            break
+        ax, ay = cache[i, 0], cache[i, 1]
+        L += 1
+    for j in range(L):
+        _add_node(nodes, parents, cost, ang, sweep, n + j, 0 if j == 0 else n + j - 1, cache[j, 0], cache[j, 1], cx, cy)
+    m = 0
+    for j in range(L):
+        m = _goal_candidate(nodes, parents, cost, ang, sweep, n + j, ext, gx, gy, ang_goal, prev_ref, has_prev, goal_connect,
+                            cx, cy, r2, x0, x1, y0, y1, cand_idx, cand_cost, cand_sw, cand_same, m)
+    return n + L, m, L
 
 
 @njit(cache=True, nogil=True)
@@ -136,14 +222,6 @@ def branch_kernel(nodes, parents, i, gx, gy, step):  # pragma: no cover - compil
         out[depth + k, 0] = lx + s * (gx - lx)
         out[depth + k, 1] = ly + s * (gy - ly)
     return out
-
-
-@njit(cache=True, nogil=True)
-def _length(p):  # pragma: no cover - compiled
-    L = 0.0
-    for i in range(p.shape[0] - 1):
-        L += math.hypot(p[i + 1, 0] - p[i, 0], p[i + 1, 1] - p[i, 1])
-    return L
 
 
 @njit(cache=True, nogil=True)
@@ -230,3 +308,48 @@ def select_kernel(nodes, parents, order_idx, order_same, sigs, gx, gy, ext, do_s
     if has_prev and not best_same and same_cost < np.inf and same_cost <= best_cost * (1.0 + switch_margin):
         return same_raw, same_path
     return best_raw, best_path
+
+
+@njit(cache=True, nogil=True)
+def select_candidates_kernel(nodes, parents, cand_idx, cand_cost, cand_sw, cand_same, gx, gy, ext, do_shortcut,
+                             passes, alphas, has_prev, switch_margin, cx, cy, r2, x0, x1, y0, y1):  # pragma: no cover
+    """The eight cheapest goal candidates (stable order), their side signatures (winding
+    differences to the cheapest in whole turns), then `select_kernel`."""
+    order = np.argsort(cand_cost, kind="mergesort")[:8]
+    no, k = order.shape[0], cand_sw.shape[1]
+    sigs = np.empty((no, k), dtype=np.int64)
+    idx = np.empty(no, dtype=np.int64)
+    same = np.empty(no, dtype=np.bool_)
+    for r in range(no):
+        o = order[r]
+        idx[r], same[r] = cand_idx[o], cand_same[o]
+        for c in range(k):
+            sigs[r, c] = np.int64(np.rint((cand_sw[o, c] - cand_sw[order[0], c]) / (2 * np.pi)))
+    return select_kernel(nodes, parents, idx, same, sigs, gx, gy, ext, do_shortcut, passes, alphas, has_prev,
+                         switch_margin, cx, cy, r2, x0, x1, y0, y1)
+
+
+@njit(cache=True, nogil=True)
+def as_poses_kernel(path, start_heading, goal_heading):  # pragma: no cover - compiled
+    """(n, 2) path -> (n, 3) poses heading along the path, start / goal headings kept."""
+    n = path.shape[0]
+    out = np.zeros((n, 3))
+    for i in range(n):
+        out[i, 0], out[i, 1] = path[i, 0], path[i, 1]
+    for i in range(n - 1):
+        out[i, 2] = math.atan2(path[i + 1, 1] - path[i, 1], path[i + 1, 0] - path[i, 0])
+    out[0, 2] = start_heading
+    out[n - 1, 2] = goal_heading
+    return out
+
+
+@njit(cache=True, nogil=True)
+def finish_kernel(path, raw, start_heading, goal_heading, knot_spacing, step, cx, cy, r2, x0, x1, y0, y1):  # pragma: no cover
+    """What a found 2-D plan returns: corners and raw branch as poses, their lengths, the cubic
+    spline's samples (`naokit.plan.spline`; k < 4 densified points: none, the caller falls back
+    to `PathSpline`) and whether they are all free."""
+    path3 = as_poses_kernel(path, start_heading, goal_heading)
+    raw3 = as_poses_kernel(raw, start_heading, goal_heading)
+    samples, k = _samples_2d_kernel(path, knot_spacing, step)
+    ok = k >= 4 and _polyline_free(samples, cx, cy, r2, x0, x1, y0, y1)
+    return path3, raw3, samples, k, ok, _length(path3), _length(raw3)
