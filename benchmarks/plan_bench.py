@@ -5,6 +5,7 @@ as naokit's RRT), range = max_extension, RRT goal bias = goal_probability.
 
     .venv/bin/python benchmarks/plan_bench.py                 # 200 random + 100 wall scenes, seed 1
     .venv/bin/python benchmarks/plan_bench.py --n 300 --seed 7 --json
+    .venv/bin/python benchmarks/plan_bench.py --workers 2      # scenes in jobs of 10 on 2 processes (--ray: Ray)
 
 Prints: the planner table over the random scenes (success, time, length ratio vs the exact
 optimum, jumping rate over jittered replans, iterations first plan vs replans), the wall-scene
@@ -19,6 +20,7 @@ import time
 
 from naokit import cli_common as cc
 from naokit.benchmark import run_script
+from naokit.executor import add_executor_options, executor_from_args
 from naokit.fileio import atomic_write_text
 from naokit.plan.bench import manoeuvre_scenes, rotation_study, run_bench
 from naokit.plan.cli import format_table
@@ -62,6 +64,7 @@ def options(ap) -> None:
     ap.add_argument("--replans", type=cc.nonneg_int(10000), default=5)
     ap.add_argument("--no-ompl", action="store_true")
     ap.add_argument("--out", type=cc.output_file, default=None, help="also write the JSON result to this file (atomically)")
+    add_executor_options(ap)
 
 
 def run(a, progress) -> dict:
@@ -72,14 +75,15 @@ def run(a, progress) -> dict:
     names = ["rrt", "rrt_nocache", "rrt_seq", "rrt_flip", "visgraph", "potential"]
     if not a.no_ompl and available():
         names += ["ompl_RRT", "ompl_RRTConnect"]
-    rand = run_bench(scenes, cfg, a.seed, a.replans, planners=names)
-    wall = run_bench(walls, cfg, a.seed, 0, planners=["rrt", "visgraph", "potential"])
+    ex = executor_from_args(a, -(-max(len(scenes), len(walls)) // 10))
+    rand = run_bench(scenes, cfg, a.seed, a.replans, planners=names, executor=ex, progress=True)
+    wall = run_bench(walls, cfg, a.seed, 0, planners=["rrt", "visgraph", "potential"], executor=ex, progress=True)
     rot_short = rotation_study(manoeuvre_scenes(100, a.seed + 2), cfg, a.seed)
     rot_long = rotation_study(scenes[:100], cfg, a.seed)
     tg = targets(rand, wall)
     result = {"random": rand, "wall": wall, "rotation": {"short_manoeuvres": rot_short, "random_scenes": rot_long},
               "targets": tg, "command": "benchmarks/plan_bench.py " + " ".join(sys.argv[1:]),
-              "wall_time_s": time.perf_counter() - t0}
+              "wall_time_s": time.perf_counter() - t0, "executor": rand["executor"], "wall_seconds": time.perf_counter() - t0}
     if a.out:
         atomic_write_text(a.out, cc.to_json(result) + "\n")
     return result

@@ -136,75 +136,132 @@ def default_planners(with_ompl: bool = True) -> list[str]:
     return names
 
 
-def run_bench(scenes: list[Scene], cfg: PlanConfig | None = None, seed: int = 1, replans: int = 5,
-              jitter: float = 0.03, planners: list[str] | None = None, time_limit_ms: float = 20.0,
-              scene_set: str = "") -> dict:
-    """Run the planner set over `scenes`; returns the JSON-able summary (see module docstring).
+_WARM: set[str] = set()
 
-    Every figure exists for all scenes and for the blocked ones (`*_blocked`: the straight
-    start-goal segment is not free - where planning is hard; the headline). `*_ms_blocked` are
-    first plans (fresh planner, no cache: the cold start), `*_ms_replan_blocked` the jittered
-    replans; jumping is measured on blocked scenes only (on a free line nothing can jump)."""
-    cfg = cfg or PlanConfig()
-    names = planners or default_planners()
-    optimal = []
-    for sc in scenes:
+
+def _warm_up(names: list[str], scene: Scene, cfg: PlanConfig, seed: int) -> None:
+    """One throwaway plan per planner, once per process, before anything is timed: loads the
+    compiled kernels (numba's cache) and OMPL, whose first call can otherwise exceed OMPL's time
+    limit. Each worker of a parallel run does it, so serial and parallel runs time the same."""
+    for name in names:
+        if name not in _WARM:
+            pl = _Planner(name, cfg, seed)
+            pl.reset(0)
+            pl.plan(scene)
+            _WARM.add(name)
+
+
+def bench_scenes(first: int, scenes: list[Scene], names: list[str], cfg: PlanConfig, seed: int, replans: int,
+                 jitter: float) -> list[dict]:
+    """The benchmark's job: scenes `first`, `first` + 1, ... (their indices seed every planner,
+    so a scene's figures do not depend on which job or worker plans it). Per scene: the exact
+    optimum, blocked or not, and per planner the first plan and the jittered replans."""
+    if scenes:
+        _warm_up(names, scenes[0], cfg, seed)
+    out = []
+    pls = {name: _Planner(name, cfg, seed) for name in names}
+    for j, sc in enumerate(scenes):
+        i = first + j
         v = plan_visgraph(sc, cfg)
-        optimal.append(v.length_m if v.found else float("nan"))
-    blocked = [is_blocked(sc, cfg) for sc in scenes]
-    nb = int(sum(blocked))
-    rows = []
-    # scenes outer, planners inner: every planner meets the machine's load of the same moment
-    acc = {name: {"pl": _Planner(name, cfg, seed), "ms": [], "cpu": [], "ratios": [], "oks": [], "itf": [],
-                  "itr": [], "rep_ms": [], "rep_cpu": [], "jumps": 0, "nrep": 0, "spl": [], "within": 0}
-           for name in names}
-    for i, sc in enumerate(scenes):
+        rec = {"optimal": v.length_m if v.found else float("nan"), "blocked": is_blocked(sc, cfg), "planners": {}}
+        # planners interleaved scene by scene: every planner meets the machine's load of the same moment
         for name in names:
-            A = acc[name]
-            pl = A["pl"]
+            pl = pls[name]
             pl.reset(i)
             ok, t, L, path, it = pl.plan(sc)
-            A["ms"].append(t)
-            A["cpu"].append(pl.last_cpu_ms)
-            A["oks"].append(ok)
-            if pl.last_spline_free is not None:
-                A["spl"].append(pl.last_spline_free)
-            ratio = float("nan")
-            if ok:
-                A["within"] += t <= time_limit_ms
-                if optimal[i] == optimal[i] and optimal[i] > 0:
-                    ratio = L / optimal[i]
-            A["ratios"].append(ratio)
-            if not blocked[i] or replans <= 0:
+            r = {"ok": bool(ok), "ms": t, "cpu": pl.last_cpu_ms, "length": L, "it": it,
+                 "spline_free": pl.last_spline_free, "replans": []}
+            rec["planners"][name] = r
+            if not rec["blocked"] or replans <= 0:
                 continue
-            A["itf"].append(it)
             prev = path if ok else None
             jr = np.random.default_rng([seed, i, 7])
             centers = sc.obstacle_array()[:, :2]
             for _ in range(replans):
                 sj = jitter_goal(sc, jr, jitter, cfg)
-                ok2, t2, L2, path2, it2 = pl.plan(sj)
-                A["rep_ms"].append(t2)
-                A["rep_cpu"].append(pl.last_cpu_ms)
-                if ok2:
-                    A["itr"].append(it2)
+                ok2, t2, _L2, path2, it2 = pl.plan(sj)
+                jump = None
                 if ok2 and prev is not None:
-                    A["nrep"] += 1
-                    A["jumps"] += not same_sides(prev, path2, centers)
+                    jump = not same_sides(prev, path2, centers)
+                r["replans"].append({"ok": bool(ok2), "ms": t2, "cpu": pl.last_cpu_ms, "it": it2, "jump": jump})
                 prev = path2 if ok2 else prev
+        out.append(rec)
+    return out
+
+
+def run_bench(scenes: list[Scene], cfg: PlanConfig | None = None, seed: int = 1, replans: int = 5,
+              jitter: float = 0.03, planners: list[str] | None = None, time_limit_ms: float = 20.0,
+              scene_set: str = "", executor=None, scenes_per_job: int = 10, progress=False) -> dict:
+    """Run the planner set over `scenes`; returns the JSON-able summary (see module docstring).
+
+    Every figure exists for all scenes and for the blocked ones (`*_blocked`: the straight
+    start-goal segment is not free - where planning is hard; the headline). `*_ms_blocked` are
+    first plans (fresh planner, no cache: the cold start), `*_ms_replan_blocked` the jittered
+    replans; jumping is measured on blocked scenes only (on a free line nothing can jump).
+
+    `executor` (`naokit.executor`; default serial): jobs of `scenes_per_job` scenes run there and
+    are merged in scene order - the same numbers as serial except the timings. Timings are
+    per planner call on the worker's planning thread (CPU time) with the planners interleaved
+    inside each job, so parallel workers do not distort them (wall-clock `ms` figures do see
+    the workers competing for cores). The result adds "executor" {kind, workers} and
+    "wall_seconds" of the sweep."""
+    from naokit.executor import Job, run_jobs
+
+    cfg = cfg or PlanConfig()
+    names = planners or default_planners()
+    per = max(1, int(scenes_per_job))
+    jobs = [Job(f"scenes {a}-{min(a + per, len(scenes)) - 1}", bench_scenes,
+                (a, scenes[a:a + per], names, cfg, seed, replans, jitter), seed=seed)
+            for a in range(0, len(scenes), per)]
+    sweep = run_jobs(jobs, executor, progress=progress)
+    if sweep.failures:
+        from naokit.errors import NaokitError
+
+        f = sweep.failures[0]
+        raise NaokitError(f"planning benchmark: job {f['key']} failed: {f['error']}")
+    recs = [r for chunk in sweep.results for r in chunk]
+    out = summarise(recs, names, time_limit_ms)
+    out.update({
+        "scene_set": scene_set,
+        "replans_per_blocked_scene": replans,
+        "goal_jitter_m": jitter,
+        "seed": seed,
+        "time_limit_ms": time_limit_ms,
+        "ompl": ompl_adapter.ompl_version() if any(n.startswith("ompl_") for n in names) else None,
+        "machine": f"{platform.machine()} {platform.processor() or ''} python {platform.python_version()}".strip(),
+        "executor": sweep.executor,
+        "wall_seconds": round(sweep.wall_seconds, 3),
+    })
+    out["tables"] = bench_tables(out)
+    return clean(out)
+
+
+def summarise(recs: list[dict], names: list[str], time_limit_ms: float) -> dict:
+    """The per-planner figures over the per-scene records of `bench_scenes` (in scene order)."""
+    B = np.array([r["blocked"] for r in recs], dtype=bool)
+    nb = int(B.sum())
+    n = len(recs)
+    rows = []
     for name in names:
-        A = acc[name]
-        ms, cpu, ratios, oks = A["ms"], A["cpu"], A["ratios"], A["oks"]
-        iters_first, iters_replan, rep_ms, rep_cpu = A["itf"], A["itr"], A["rep_ms"], A["rep_cpu"]
-        jumps, nrep, spl_free, within = A["jumps"], A["nrep"], A["spl"], A["within"]
-        n = len(scenes)
-        B = np.array(blocked, dtype=bool)
+        P = [r["planners"][name] for r in recs]
+        ms, cpu = [p["ms"] for p in P], [p["cpu"] for p in P]
+        oks = [p["ok"] for p in P]
+        ratios = [p["length"] / r["optimal"] if p["ok"] and r["optimal"] == r["optimal"] and r["optimal"] > 0
+                  else float("nan") for p, r in zip(P, recs, strict=True)]
+        within = sum(p["ok"] and p["ms"] <= time_limit_ms for p in P)
+        spl_free = [p["spline_free"] for p in P if p["spline_free"] is not None]
+        reps = [q for p in P for q in p["replans"]]
+        iters_first = [p["it"] for p, r in zip(P, recs, strict=True) if r["blocked"] and p["replans"]]
+        iters_replan = [q["it"] for q in reps if q["ok"]]
+        rep_ms, rep_cpu = [q["ms"] for q in reps], [q["cpu"] for q in reps]
+        nrep = sum(q["jump"] is not None for q in reps)
+        jumps = sum(bool(q["jump"]) for q in reps)
         ms_a, cpu_a, rat_a, ok_a = np.array(ms), np.array(cpu), np.array(ratios), np.array(oks, dtype=bool)
         jr_ = (jumps / nrep) if nrep else None
         row = {
             "name": name,
             "success_rate": float(ok_a.mean()) if n else float("nan"),
-            "success_within_limit_rate": within / n,
+            "success_within_limit_rate": within / n if n else float("nan"),
             "median_ms": _pct(ms, 50),
             "p95_ms": _pct(ms, 95),
             "max_ms": float(max(ms)) if ms else float("nan"),
@@ -241,20 +298,7 @@ def run_bench(scenes: list[Scene], cfg: PlanConfig | None = None, seed: int = 1,
             row["mean_iterations_first_blocked"] = float(np.mean(iters_first)) if iters_first else float("nan")
             row["mean_iterations_replan"] = float(np.mean(iters_replan)) if iters_replan else float("nan")
         rows.append(row)
-    out = {
-        "planners": rows,
-        "scenes": len(scenes),
-        "blocked_scenes": nb,
-        "scene_set": scene_set,
-        "replans_per_blocked_scene": replans,
-        "goal_jitter_m": jitter,
-        "seed": seed,
-        "time_limit_ms": time_limit_ms,
-        "ompl": ompl_adapter.ompl_version() if any(n.startswith("ompl_") for n in names) else None,
-        "machine": f"{platform.machine()} {platform.processor() or ''} python {platform.python_version()}".strip(),
-    }
-    out["tables"] = bench_tables(out)
-    return clean(out)
+    return {"planners": rows, "scenes": n, "blocked_scenes": nb}
 
 
 def _r(v, nd):

@@ -11,6 +11,7 @@ import numpy as np
 from naokit import cli_common as cc
 from naokit.cli import emit
 from naokit.errors import InputError
+from naokit.executor import add_executor_options
 from naokit.fileio import atomic_write_text
 from naokit.plan.config import PLANNERS, default_config_toml, load_config
 from naokit.plan.scene import load_scenes, save_scenes
@@ -49,6 +50,9 @@ def register(sub) -> None:
                    help="comma list of rrt, rrt_nocache, rrt_seq, rrt_flip, rrt_rot, visgraph, potential, ompl_RRT, ompl_RRTConnect "
                         "(default: all but rrt_rot; OMPL ones when `ompl` is installed)")
     b.add_argument("--no-ompl", action="store_true", help="leave out OMPL even if installed")
+    b.add_argument("--scenes-per-job", type=cc.positive_int(100000), default=10,
+                   help="scenes per executor job (default 10; the numbers do not depend on it)")
+    add_executor_options(b)
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=_cmd_bench)
 
@@ -168,13 +172,23 @@ def _cmd_bench(args) -> int:
         raise InputError("--replans and --jitter must be >= 0")
     for sc in scenes:  # the planners report bad poses as a status; a bad scene file is the user's error
         sc.check_poses(cfg.clearance)
-    res = run_bench(scenes, cfg, args.seed, args.replans, args.jitter, names, scene_set=scene_set)
+    from naokit.executor import executor_from_args
+
+    n_jobs = -(-len(scenes) // args.scenes_per_job)
+    res = run_bench(scenes, cfg, args.seed, args.replans, args.jitter, names, scene_set=scene_set,
+                    executor=executor_from_args(args, n_jobs), scenes_per_job=args.scenes_per_job, progress=True)
     cmd = ["naokit", "plan", "bench"] + (["--scenes", str(args.scenes)] if args.scenes else
                                          ["--set", args.set or "cluttered", "--n", str(args.n),
                                           "--scene-seed", str(args.scene_seed), "--field", args.field])
     cmd += ["--seed", str(args.seed), "--replans", str(args.replans), "--jitter", str(args.jitter)]
     if args.planners:
         cmd += ["--planners", args.planners]
+    if args.scenes_per_job != 10:
+        cmd += ["--scenes-per-job", str(args.scenes_per_job)]
+    if args.workers is not None:
+        cmd += ["--workers", str(args.workers)]
+    if args.ray is not None:
+        cmd += ["--ray"] + ([args.ray] if args.ray else [])
     res["command"] = " ".join(cmd + (["--json"] if args.json else []))
     res["seeds"] = {"planner": args.seed, **({} if args.scenes else {"scenes": args.scene_seed})}
     emit(res, args.json, format_table(res))
