@@ -19,51 +19,26 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import socket
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+from naokit.robot.serve_lola import ServeLola, naokit_command
+
 SERVER_FIXTURE = {"torso": "template_torso", "feet": "template"}
 
 
-def free_port() -> int:
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
-
-
-def naokit(*args: str) -> list[str]:
-    return [sys.executable, "-m", "naokit", *args]
-
-
-def wait_port(port: int, timeout: float = 120.0) -> None:
-    t_end = time.monotonic() + timeout
-    while time.monotonic() < t_end:
-        try:
-            socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
-            return
-        except OSError:
-            time.sleep(0.5)
-    raise RuntimeError(f"serve-lola did not come up on port {port}")
-
-
 def run_seed(seed: int, fixture: str, method: str, work: Path) -> dict:
-    port = free_port()
-    tport = free_port()
-    srv = subprocess.Popen(naokit("sim", "serve-lola", "--tcp", f"127.0.0.1:{port}", "--truth", f"127.0.0.1:{tport}",
-                                  "--inject", str(seed), "--fixture", SERVER_FIXTURE[fixture], "--as-fast-as-client",
-                                  "--once"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    try:
-        wait_port(tport)
+    with ServeLola(["--inject", str(seed), "--fixture", SERVER_FIXTURE[fixture], "--as-fast-as-client", "--once"],
+                   truth=True, stderr=subprocess.PIPE) as srv:
+        port, tport = srv.port, srv.truth_port
+        srv.wait_truth()
         common = ["--method", method, "--fixture", fixture, "--inject", str(seed), "--json", "--quiet"]
-        lola_cmd = naokit("legs", "calibrate", "--robot", f"lola+tcp://127.0.0.1:{port}?timeout_ms=10000", "--sim-truth",
+        lola_cmd = naokit_command("legs", "calibrate", "--robot", f"lola+tcp://127.0.0.1:{port}?timeout_ms=10000", "--sim-truth",
                           f"127.0.0.1:{tport}", "--out", str(work / f"lola{seed}"), *common)
-        sim_cmd = naokit("legs", "calibrate", "--out", str(work / f"sim{seed}"), *common)
+        sim_cmd = naokit_command("legs", "calibrate", "--out", str(work / f"sim{seed}"), *common)
         t0 = time.perf_counter()
         procs = {k: subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
                  for k, c in (("lola", lola_cmd), ("sim", sim_cmd))}
@@ -74,11 +49,6 @@ def run_seed(seed: int, fixture: str, method: str, work: Path) -> dict:
                 raise RuntimeError(f"{k} seed {seed} failed: {se.strip().splitlines()[-1] if se.strip() else p.returncode}")
             out[k] = json.loads(so)
         wall = time.perf_counter() - t0
-    finally:
-        try:
-            srv.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            srv.terminate()
     lo, si = out["lola"], out["sim"]
     return {"seed": seed, "lola_rms_deg": round(lo["rms_error_deg"], 4), "sim_rms_deg": round(si["rms_error_deg"], 4),
             "difference_deg": round(lo["rms_error_deg"] - si["rms_error_deg"], 4),

@@ -19,22 +19,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import socket
-import subprocess
-import sys
 import time
 
 import numpy as np
 
+from naokit.robot.serve_lola import ServeLola
+
 CYCLE_MS = 12.0
-
-
-def free_port() -> int:
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 def stats_ms(v) -> dict:
@@ -51,9 +42,8 @@ def main() -> int:
     from naokit.robot.connect import open_robot
     from naokit.walk.engine import WalkingEngine
 
-    port = free_port()
-    srv = subprocess.Popen([sys.executable, "-m", "naokit", "sim", "serve-lola", "--tcp", f"127.0.0.1:{port}",
-                            "--once"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    srv = ServeLola(["--once"])
+    port = srv.port
     t_end = time.monotonic() + 120
     while True:
         try:
@@ -97,10 +87,7 @@ def main() -> int:
         missed = robot.missed_total
     finally:
         robot.close()
-        try:
-            srv.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            srv.terminate()
+        srv.close()
     rows = []
     out = {}
     for name, ph in phases.items():

@@ -69,28 +69,23 @@ class DecideBenchResult:
     target_met: bool = False
 
 
-def random_scene(rng: np.random.Generator) -> Scene:
-    def free(x, y, others, d):
-        return all(math.hypot(x - a, y - b) >= d for a, b in others)
+def _free_point(rng: np.random.Generator, taken: list, d: float = 0.5) -> tuple[float, float]:
+    """A uniform point of the field at least `d` from every point of `taken` (appended to it)."""
+    while True:
+        x, y = float(rng.uniform(-FIELD_X, FIELD_X)), float(rng.uniform(-FIELD_Y, FIELD_Y))
+        if all(math.hypot(x - a, y - b) >= d for a, b in taken):
+            taken.append((x, y))
+            return x, y
 
+
+def random_scene(rng: np.random.Generator) -> Scene:
     ball = (float(rng.uniform(-3.5, 3.5)), float(rng.uniform(-2.5, 2.5)))
     taken = [ball]
     robots = []
     for _ in range(int(rng.integers(2, 6))):
-        while True:
-            x, y = float(rng.uniform(-FIELD_X, FIELD_X)), float(rng.uniform(-FIELD_Y, FIELD_Y))
-            if free(x, y, taken, 0.5):
-                break
-        taken.append((x, y))
+        x, y = _free_point(rng, taken)
         robots.append((x, y, float(rng.uniform(-math.pi, math.pi))))
-    obstacles = []
-    for _ in range(int(rng.integers(0, 5))):
-        while True:
-            x, y = float(rng.uniform(-FIELD_X, FIELD_X)), float(rng.uniform(-FIELD_Y, FIELD_Y))
-            if free(x, y, taken, 0.5):
-                break
-        taken.append((x, y))
-        obstacles.append((x, y))
+    obstacles = [_free_point(rng, taken) for _ in range(int(rng.integers(0, 5)))]
     return Scene(ball, robots, obstacles)
 
 
@@ -133,6 +128,18 @@ def _perceive(scene: Scene, i: int, sigma_xy: float, sigma_th: float, rng: np.ra
     return (ex, ey, eth), ball, ball_dist, obstacles
 
 
+def noisy_picks(sc: Scene, sigma_xy: float, sigma_th_deg: float, rng: np.random.Generator,
+                cfg: ApproachConfig) -> tuple[int, int]:
+    """The robot each rule sends to the ball under perception noise (`_perceive`, robot by robot):
+    (lowest approach weight, shortest distance)."""
+    weights, dists = [], []
+    for i in range(len(sc.robots)):
+        pose, ball, bdist, obs = _perceive(sc, i, sigma_xy, math.radians(sigma_th_deg), rng)
+        weights.append(approach_weight(pose, ball, obs, cfg).weight)
+        dists.append(bdist)
+    return int(np.argmin(weights)), int(np.argmin(dists))
+
+
 def run_decide_bench(scenes: int = 1000, seed: int = 1, cfg: ApproachConfig | None = None,
                      noise_levels=NOISE_LEVELS, tie_tolerance: float = 0.1,
                      progress=None, limits: WalkLimits | None = None) -> DecideBenchResult:
@@ -154,13 +161,8 @@ def run_decide_bench(scenes: int = 1000, seed: int = 1, cfg: ApproachConfig | No
         w_ok = d_ok = 0
         w_loss = d_loss = 0.0
         for sc, tt in zip(scene_list, truths, strict=True):
-            weights, dists = [], []
-            for i in range(len(sc.robots)):
-                pose, ball, bdist, obs = _perceive(sc, i, sxy, math.radians(sth_deg), nrng)
-                weights.append(approach_weight(pose, ball, obs, cfg).weight)
-                dists.append(bdist)
             best = min(tt)
-            wi, di = int(np.argmin(weights)), int(np.argmin(dists))
+            wi, di = noisy_picks(sc, sxy, sth_deg, nrng, cfg)
             w_ok += tt[wi] <= best + tie_tolerance
             d_ok += tt[di] <= best + tie_tolerance
             w_loss += tt[wi] - best

@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from naokit.behavior.approach import approach_weight, kick_poses
+from naokit.behavior.approach import kick_poses
 from naokit.behavior.config import ApproachConfig
 from naokit.behavior.decide_bench import (
     BALL_CLEARANCE,
@@ -49,7 +49,7 @@ from naokit.behavior.decide_bench import (
     OBSTACLE_RADIUS,
     ROBOT_RADIUS,
     Scene,
-    _perceive,
+    noisy_picks,
 )
 from naokit.errors import InputError
 from naokit.fileio import atomic_write_json, read_json
@@ -192,12 +192,7 @@ def run_decide_sim(scenes: int = 30, seed: int = 11, cfg: ApproachConfig | None 
         acc = {"w": 0, "d": 0, "wm": 0, "dm": 0}
         loss = {"w": 0.0, "d": 0.0}
         for sc, rec in zip(scene_list, recs, strict=True):
-            weights, dists = [], []
-            for i in range(len(sc.robots)):
-                pose, ball, bdist, obs = _perceive(sc, i, sxy, math.radians(sth_deg), nrng)
-                weights.append(approach_weight(pose, ball, obs, cfg).weight)
-                dists.append(bdist)
-            wi, di = int(np.argmin(weights)), int(np.argmin(dists))
+            wi, di = noisy_picks(sc, sxy, sth_deg, nrng, cfg)
             sim, mod = rec["sim"], rec["model"]
             bs, bm = min(sim), min(mod)
             acc["w"] += sim[wi] <= bs + tie_tolerance

@@ -69,6 +69,26 @@ def _overhead_ms(robot) -> dict:
     return out
 
 
+def _engine(robot, calibration, params):
+    """The walking engine on the robot (through the calibration, if any)."""
+    from naokit.robot.calibration import CalibratedRobot
+    from naokit.walk.engine import WalkingEngine
+
+    return WalkingEngine(CalibratedRobot(robot, calibration) if calibration is not None else robot, params)
+
+
+def _walk_cycles(robot, engine, n: int, done=None) -> bool:
+    """Up to `n` engine cycles, the robot stepping after each; stops early once `done()` is true.
+    Returns whether the robot fell (the engine's tilt check)."""
+    for _ in range(n):
+        if engine.cycle().fallen:
+            return True
+        robot.step()
+        if done is not None and done():
+            break
+    return False
+
+
 def _finish_walk(robot, engine, max_s: float = 4.0) -> None:
     engine.stop()
     for _ in range(int(round(max_s / robot.dt))):
@@ -80,27 +100,17 @@ def _finish_walk(robot, engine, max_s: float = 4.0) -> None:
 
 def walk_run_on_robot(url: str, vx: float, vy: float, vtheta: float, seconds: float, params=None,
                       calibration=None, log=None) -> dict:
-    from naokit.robot.calibration import CalibratedRobot
-    from naokit.walk.engine import WalkingEngine
-
     if not (math.isfinite(seconds) and seconds > 0):
         raise InputError(f"--seconds must be positive, got {seconds}")
     robot = _open(url, "sit", log=log)
-    fell = False
     with robot:
-        port = CalibratedRobot(robot, calibration) if calibration is not None else robot
-        engine = WalkingEngine(port, params)
+        engine = _engine(robot, calibration, params)
         t_start = time.monotonic()
         engine.start()
         req = engine.set_speed(vx, vy, vtheta)
         odo0 = engine.odometry.torso
         n = int(round(seconds / engine.dt))
-        for _ in range(n):
-            info = engine.cycle()
-            if info.fallen:
-                fell = True
-                break
-            robot.step()
+        fell = _walk_cycles(robot, engine, n)
         odo1 = engine.odometry.torso
         walked_s = n * engine.dt
         if not fell:
@@ -139,9 +149,7 @@ def walk_straight_on_robot(url: str, speed_mm_s: float, distance_mm: float, para
                            end_mm: tuple[float, float] | None = None, truth_endpoint: str | None = None,
                            ask=input, log=None) -> dict:
     """One straight walk on the robot (see the module docstring); deviation as in report 4.3.6."""
-    from naokit.robot.calibration import CalibratedRobot
     from naokit.walk.deviation import path_deviation
-    from naokit.walk.engine import WalkingEngine
 
     for v, what in ((speed_mm_s, "--speed"), (distance_mm, "--distance")):
         if not (math.isfinite(v) and v > 0):
@@ -150,25 +158,20 @@ def walk_straight_on_robot(url: str, speed_mm_s: float, distance_mm: float, para
         _ask_end_point(lambda _prompt: f"{end_mm[0]} {end_mm[1]}")  # validate before walking
     t0 = sim_truth(truth_endpoint)
     robot = _open(url, "sit", log=log)
-    fell = False
     with robot:
-        port = CalibratedRobot(robot, calibration) if calibration is not None else robot
-        engine = WalkingEngine(port, params)
+        engine = _engine(robot, calibration, params)
         engine.start()
         if truth_endpoint is not None:
             t0 = sim_truth(truth_endpoint)
         req = engine.set_speed(speed_mm_s / 1000.0, 0.0, 0.0)
         odo0 = engine.odometry.torso
         limit = int(round((2.0 * distance_mm / max(abs(req.vx) * 1000, 1.0) + 6.0) / engine.dt))
-        for _ in range(limit):
-            info = engine.cycle()
-            if info.fallen:
-                fell = True
-                break
-            robot.step()
+
+        def arrived() -> bool:
             o = engine.odometry.torso
-            if math.hypot(o.x - odo0.x, o.y - odo0.y) * 1000.0 >= distance_mm:
-                break
+            return math.hypot(o.x - odo0.x, o.y - odo0.y) * 1000.0 >= distance_mm
+
+        fell = _walk_cycles(robot, engine, limit, arrived)
         if not fell:
             _finish_walk(robot, engine)
         odo1 = engine.odometry.torso
