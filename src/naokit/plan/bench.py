@@ -21,6 +21,7 @@ per-scene planner object (`_Planner.reset`) and the benchmark's own checks (spli
 from __future__ import annotations
 
 import math
+import os
 import platform
 import time
 from dataclasses import replace
@@ -213,6 +214,7 @@ def run_bench(scenes: list[Scene], cfg: PlanConfig | None = None, seed: int = 1,
     jobs = [Job(f"scenes {a}-{min(a + per, len(scenes)) - 1}", bench_scenes,
                 (a, scenes[a:a + per], names, cfg, seed, replans, jitter), seed=seed)
             for a in range(0, len(scenes), per)]
+    load0 = _load()
     sweep = run_jobs(jobs, executor, progress=progress)
     if sweep.failures:
         from naokit.errors import NaokitError
@@ -231,9 +233,19 @@ def run_bench(scenes: list[Scene], cfg: PlanConfig | None = None, seed: int = 1,
         "machine": f"{platform.machine()} {platform.processor() or ''} python {platform.python_version()}".strip(),
         "executor": sweep.executor,
         "wall_seconds": round(sweep.wall_seconds, 3),
+        "load_average": [load0, _load()],
+        "note": (f"load average {load0} at the start, {_load()} at the end on {os.cpu_count()} cores (the machine is "
+                 "shared): compare CPU times of planners in the same run, planners interleaved scene by scene"),
     })
     out["tables"] = bench_tables(out)
     return clean(out)
+
+
+def _load() -> float | None:
+    try:
+        return round(os.getloadavg()[0], 1)
+    except OSError:
+        return None
 
 
 def summarise(recs: list[dict], names: list[str], time_limit_ms: float) -> dict:
