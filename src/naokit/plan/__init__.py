@@ -32,7 +32,7 @@ import numpy as np
 
 from naokit.plan.collision import DiscWorld
 from naokit.plan.config import PlanConfig, load_config
-from naokit.plan.result import PlanResult, PlanStatus
+from naokit.plan.result import PlanResult, PlanStatus, pose3
 from naokit.plan.scene import Field, Obstacle, Scene, load_scenes
 from naokit.plan.validity import ValidityChecker
 
@@ -40,18 +40,13 @@ __all__ = ["plan_path", "PlanConfig", "PlanResult", "PlanStatus", "RRTPlanner", 
            "ValidityChecker", "DiscWorld", "Scene", "Obstacle", "Field", "load_scenes", "load_config"]
 
 
-def _pose3(p) -> tuple[float, float, float]:
-    p = [float(v) for v in p]
-    return (p[0], p[1], p[2] if len(p) > 2 else 0.0)
-
-
 def _as_scene(scene_or_obstacles: Any, start, goal) -> Scene:
     if isinstance(scene_or_obstacles, Scene):
         sc = scene_or_obstacles
         if start is not None:
-            sc = sc.with_start(_pose3(start))
+            sc = sc.with_start(pose3(start))
         if goal is not None:
-            sc = sc.with_goal(_pose3(goal))
+            sc = sc.with_goal(pose3(goal))
         return sc
     if start is None or goal is None:
         from naokit.errors import InputError
@@ -60,7 +55,7 @@ def _as_scene(scene_or_obstacles: Any, start, goal) -> Scene:
     obs = []
     for o in scene_or_obstacles or []:
         obs.append(o if isinstance(o, Obstacle) else Obstacle(float(o[0]), float(o[1]), float(o[2])))
-    return Scene(_pose3(start), _pose3(goal), tuple(obs))
+    return Scene(pose3(start), pose3(goal), tuple(obs))
 
 
 def plan_path(scene_or_obstacles: Any, start=None, goal=None, config: PlanConfig | None = None,

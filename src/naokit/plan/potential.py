@@ -21,10 +21,9 @@ import numpy as np
 
 from naokit.plan.collision import DiscWorld, polyline_length
 from naokit.plan.config import PlanConfig
-from naokit.plan.result import PlanResult, PlanStatus, failed
+from naokit.plan.result import PlanResult, PlanStatus, failed, invalid_pose, pose3
 from naokit.plan.scene import Scene
 from naokit.plan.spline import PathSpline
-from naokit.plan.validity import point_problem
 
 STALL_WINDOW = 60
 
@@ -57,12 +56,10 @@ def solve_potential(world: DiscWorld, start, goal, config: PlanConfig | None = N
     local_minimum (stuck or the next step collides), invalid_start / invalid_goal."""
     cfg = config or PlanConfig()
     t0 = time.perf_counter()
-    start3 = tuple(float(v) for v in start) + (0.0,) * (3 - len(start))
-    goal3 = tuple(float(v) for v in goal) + (0.0,) * (3 - len(goal))
-    for pose, what, st in ((start3, "start", PlanStatus.INVALID_START), (goal3, "goal", PlanStatus.INVALID_GOAL)):
-        err = point_problem(world, pose, what)
-        if err:
-            return failed("potential", st, start3, 0, (time.perf_counter() - t0) * 1e3, err)
+    start3, goal3 = pose3(start), pose3(goal)
+    bad = invalid_pose(world, "potential", start3, goal3, t0)
+    if bad is not None:
+        return bad
     goal = np.asarray(goal3[:2], dtype=float)
     x = np.asarray(start3[:2], dtype=float)
     pts = [x.copy()]

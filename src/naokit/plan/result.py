@@ -103,3 +103,23 @@ def failed(planner: str, status: PlanStatus, start, iterations: int, ms: float, 
     st = np.asarray(start, dtype=float).ravel()[:3]
     s[0, : len(st)] = st
     return PlanResult(status, planner, s, s, s, 0.0, 0.0, iterations, restarts, ms, message)
+
+
+def pose3(p) -> tuple[float, float, float]:
+    """A pose (x, y[, theta]) [m, rad] as a 3-tuple (theta 0 when missing)."""
+    v = [float(x) for x in np.asarray(p, dtype=float).ravel()]
+    return (v[0], v[1], v[2] if len(v) > 2 else 0.0)
+
+
+def invalid_pose(checker, planner: str, start3, goal3, t0: float) -> PlanResult | None:
+    """The failed result of a planner whose start (checked first) or goal is not a valid state
+    of the validity checker (`naokit.plan.validity.point_problem` says why), else None."""
+    import time
+
+    from naokit.plan.validity import point_problem
+
+    for pose, what, st in ((start3, "start", PlanStatus.INVALID_START), (goal3, "goal", PlanStatus.INVALID_GOAL)):
+        msg = point_problem(checker, pose, what)
+        if msg:
+            return failed(planner, st, start3, 0, (time.perf_counter() - t0) * 1e3, msg)
+    return None

@@ -68,14 +68,13 @@ from naokit.plan.config import PlanConfig
 from naokit.plan.headings import optimise_headings
 from naokit.plan.homotopy import same_sides
 from naokit.plan.nearest import make_nearest
-from naokit.plan.result import PlanResult, PlanStatus, failed
+from naokit.plan.result import PlanResult, PlanStatus, failed, invalid_pose, pose3
 from naokit.plan.smoothing import flip_detours, shortcut, tighten
 from naokit.plan.spline import sample_spline
 from naokit.plan.validity import (
     ValidityChecker,
     fan_free,
     obstacle_points,
-    point_problem,
     polyline_free,
     segment_free,
 )
@@ -152,12 +151,11 @@ class RRTPlanner:
         t0 = time.perf_counter()
         cfg = self.cfg
         rng = rng if rng is not None else self.rng
-        s3, g3 = _pose3(start), _pose3(goal)
+        s3, g3 = pose3(start), pose3(goal)
         if not checker.points_free(np.array([s3[:2], g3[:2]])).all():
-            for pose, what, st in ((s3, "start", PlanStatus.INVALID_START), (g3, "goal", PlanStatus.INVALID_GOAL)):
-                msg = point_problem(checker, pose, what)
-                if msg:
-                    return failed(self.name, st, s3, 0, (time.perf_counter() - t0) * 1e3, msg)
+            bad = invalid_pose(checker, self.name, s3, g3, t0)
+            if bad is not None:
+                return bad
         D = 3 if self.rotation_aware else 2
         st_, gl_ = np.asarray(s3)[:D], np.asarray(g3)[:D]
         use = None
@@ -423,11 +421,6 @@ def _branch(nodes, parents, i: int, goal: np.ndarray, step: float | None = None)
             seg[:, 2] = last[2] + s[:, 0] * _wrap(goal[2] - last[2])
         return np.vstack([pts, seg])
     return np.vstack([pts, goal[None, :]])
-
-
-def _pose3(p) -> tuple[float, float, float]:
-    v = [float(x) for x in np.asarray(p, dtype=float).ravel()]
-    return (v[0], v[1], v[2] if len(v) > 2 else 0.0)
 
 
 def _as_poses(path: np.ndarray, start3, goal3, planned_heading: bool) -> np.ndarray:

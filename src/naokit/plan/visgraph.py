@@ -28,10 +28,9 @@ import numpy as np
 
 from naokit.plan.collision import DiscWorld, polyline_length
 from naokit.plan.config import PlanConfig
-from naokit.plan.result import PlanResult, PlanStatus, failed
+from naokit.plan.result import PlanResult, PlanStatus, failed, invalid_pose, pose3
 from naokit.plan.scene import Scene
 from naokit.plan.spline import PathSpline
-from naokit.plan.validity import point_problem
 
 _MARGIN = 1e-6
 
@@ -195,12 +194,10 @@ def solve_visgraph(world: DiscWorld, start, goal, config: PlanConfig | None = No
     (no path exists), invalid_start / invalid_goal."""
     cfg = config or PlanConfig()
     t0 = time.perf_counter()
-    start3 = tuple(float(v) for v in start) + (0.0,) * (3 - len(start))
-    goal3 = tuple(float(v) for v in goal) + (0.0,) * (3 - len(goal))
-    for pose, what, st in ((start3, "start", PlanStatus.INVALID_START), (goal3, "goal", PlanStatus.INVALID_GOAL)):
-        msg = point_problem(world, pose, what)
-        if msg:
-            return failed("visgraph", st, start3, 0, (time.perf_counter() - t0) * 1e3, msg)
+    start3, goal3 = pose3(start), pose3(goal)
+    bad = invalid_pose(world, "visgraph", start3, goal3, t0)
+    if bad is not None:
+        return bad
     # 1 um extra so the tangent segments (which touch the discs) pass the strict free test
     grown = DiscWorld(np.column_stack([world.centers, world.radii + _MARGIN]), world.bounds, 0.0)
     out = shortest_path(grown, start3, goal3)
