@@ -165,8 +165,10 @@ def bench_scenes(first: int, scenes: list[Scene], names: list[str], cfg: PlanCon
         i = first + j
         v = plan_visgraph(sc, cfg)
         rec = {"optimal": v.length_m if v.found else float("nan"), "blocked": is_blocked(sc, cfg), "planners": {}}
-        # planners interleaved scene by scene: every planner meets the machine's load of the same moment
-        for name in names:
+        # planners interleaved scene by scene, every planner meeting the machine's load of the same
+        # moment; their order rotates from scene to scene so that none is always first after the
+        # optimum's visibility graph (caches) - the numbers but the times do not depend on it
+        for name in names[i % len(names):] + names[:i % len(names)]:
             pl = pls[name]
             pl.reset(i)
             ok, t, L, path, it = pl.plan(sc)
