@@ -21,7 +21,7 @@ import numpy as np
 
 from naokit.plan.collision import DiscWorld, polyline_length
 from naokit.plan.config import PlanConfig
-from naokit.plan.result import PlanResult, PlanStatus, failed, invalid_pose, pose3
+from naokit.plan.result import PlanResult, PlanStatus, checked_poses, failed
 from naokit.plan.scene import Scene
 from naokit.plan.spline import PathSpline
 
@@ -56,8 +56,7 @@ def solve_potential(world: DiscWorld, start, goal, config: PlanConfig | None = N
     local_minimum (stuck or the next step collides), invalid_start / invalid_goal."""
     cfg = config or PlanConfig()
     t0 = time.perf_counter()
-    start3, goal3 = pose3(start), pose3(goal)
-    bad = invalid_pose(world, "potential", start3, goal3, t0)
+    start3, goal3, bad = checked_poses(world, "potential", start, goal, t0)
     if bad is not None:
         return bad
     goal = np.asarray(goal3[:2], dtype=float)

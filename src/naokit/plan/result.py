@@ -111,15 +111,17 @@ def pose3(p) -> tuple[float, float, float]:
     return (v[0], v[1], v[2] if len(v) > 2 else 0.0)
 
 
-def invalid_pose(checker, planner: str, start3, goal3, t0: float) -> PlanResult | None:
-    """The failed result of a planner whose start (checked first) or goal is not a valid state
-    of the validity checker (`naokit.plan.validity.point_problem` says why), else None."""
+def checked_poses(checker, planner: str, start, goal, t0: float) -> tuple[tuple, tuple, PlanResult | None]:
+    """(start, goal) as 3-tuples (`pose3`) and the failed result of a planner whose start (checked
+    first) or goal is not a valid state of the validity checker (`naokit.plan.validity.point_problem`
+    says why), else None."""
     import time
 
     from naokit.plan.validity import point_problem
 
+    start3, goal3 = pose3(start), pose3(goal)
     for pose, what, st in ((start3, "start", PlanStatus.INVALID_START), (goal3, "goal", PlanStatus.INVALID_GOAL)):
         msg = point_problem(checker, pose, what)
         if msg:
-            return failed(planner, st, start3, 0, (time.perf_counter() - t0) * 1e3, msg)
-    return None
+            return start3, goal3, failed(planner, st, start3, 0, (time.perf_counter() - t0) * 1e3, msg)
+    return start3, goal3, None

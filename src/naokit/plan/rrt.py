@@ -68,7 +68,7 @@ from naokit.plan.config import PlanConfig
 from naokit.plan.headings import optimise_headings
 from naokit.plan.homotopy import same_sides
 from naokit.plan.nearest import make_nearest
-from naokit.plan.result import PlanResult, PlanStatus, failed, invalid_pose, pose3
+from naokit.plan.result import PlanResult, PlanStatus, checked_poses, failed, pose3
 from naokit.plan.smoothing import flip_detours, shortcut, tighten
 from naokit.plan.spline import sample_spline
 from naokit.plan.validity import (
@@ -152,8 +152,8 @@ class RRTPlanner:
         cfg = self.cfg
         rng = rng if rng is not None else self.rng
         s3, g3 = pose3(start), pose3(goal)
-        if not checker.points_free(np.array([s3[:2], g3[:2]])).all():
-            bad = invalid_pose(checker, self.name, s3, g3, t0)
+        if not checker.points_free(np.array([s3[:2], g3[:2]])).all():  # one call in the common case
+            bad = checked_poses(checker, self.name, s3, g3, t0)[2]
             if bad is not None:
                 return bad
         D = 3 if self.rotation_aware else 2
