@@ -7,6 +7,8 @@ Measures (wall time, same run, so the ratios share the machine's load):
 - one walk-tuning generation as `naokit walk tune --workers N` runs it: the `--population`
   candidates of es-3+9's first ask (default: the whole generation, 9), each walked `--seconds` s
   on `--train-seeds` simulated robots, one job per (candidate, robot): serial vs processes;
+- the machine's own ceiling in the same run: a pure-CPU loop (no memory traffic) serially vs on
+  the same number of processes - a VM's vCPUs need not scale like physical cores;
 - the executors' own overhead per job: `--overhead-jobs` jobs that only return a real TestBench
   result (the payload every job sends back), warmed pools, as worker-seconds per job
   (wall x workers / jobs), relative to the mean serial TestBench run - the issue's "overhead per
@@ -55,6 +57,14 @@ def _walk_jobs(population, seconds, seed, n_train):
                          x0=space.project(params_to_vector(WalkParams())))
     X = opt.ask()[:population]
     return candidate_jobs(X, range(len(X)), [seed + k for k in range(n_train)], "timing", seconds)
+
+
+def _burn(n: int) -> int:
+    """The machine's own ceiling: pure-Python CPU work, no memory traffic, no imports."""
+    acc = 0
+    for i in range(n):
+        acc += i * i
+    return acc
 
 
 def _echo(payload):
@@ -161,6 +171,14 @@ def main(argv=None) -> int:
                                  "ray_overhead_per_job_s": round(r_over, 5),
                                  "ray_overhead_pct_of_run": round(100 * r_over / mean_run, 3),
                                  "ray_end_to_end_excess_pct": round(100 * (r_wall - p_wall) / p_wall, 1)})
+    # reference in the same run: what 2 processes give on this machine for pure CPU work
+    # (a VM's vCPUs need not scale like cores); the sweeps' speed-ups are read against it
+    bj = [Job(f"burn{i}", _burn, (4_000_000,)) for i in range(4 * a.workers)]
+    bex = _warmed(ProcessExecutor(a.workers), a.workers, [])
+    _, bs_wall, bp_wall, b_range = _pairs(bj, bex, a.repeat, _timed(bj, SerialExecutor()))
+    bex.close()
+    out["ceiling"] = {"jobs": len(bj), "serial_s": round(bs_wall, 2), "processes_s": round(bp_wall, 2),
+                      "speedup": round(bs_wall / bp_wall, 3), "speedup_range": b_range}
     wj = _walk_jobs(a.population, a.seconds, a.seed, a.train_seeds)
     ws, ws_wall = _timed(wj, SerialExecutor())
     wex = _warmed(ProcessExecutor(a.workers), a.workers, ["naokit.walk.tuning", "naokit.walk.run", "mujoco"])
@@ -184,6 +202,9 @@ def main(argv=None) -> int:
                                [f"walk-tuning generation ({w['candidates']} candidates x {w['train_seeds']} robots)",
                                 w["jobs"], w["serial_s"], w["processes_s"], w["speedup"], rng(w["speedup_range"]),
                                 w["identical"]]]}]
+    c = out["ceiling"]
+    out["tables"][0]["rows"].insert(0, ["reference: pure CPU loop (this machine's ceiling)", c["jobs"], c["serial_s"],
+                                        c["processes_s"], c["speedup"], rng(c["speedup_range"]), True])
     if "ray_s" in t:
         out["tables"][0]["rows"].append(["TestBench subset on a local Ray", t["jobs"], t["serial_s"], t["ray_s"],
                                          t["ray_speedup"], "one run", t["ray_identical"]])
