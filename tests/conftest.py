@@ -3,21 +3,18 @@
 from __future__ import annotations
 
 import json
-import socket
 import urllib.error
 import urllib.request
 
 import pytest
 
+from naokit.robot.serve_lola import free_port
+
 
 @pytest.fixture
 def unused_tcp_port() -> int:
     """A local TCP port nothing listens on (bound once to pick it, then released)."""
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
+    return free_port()
 
 
 def _post_json(base: str, path: str, obj) -> tuple[int, dict]:

@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 from naokit.cli import main
+from naokit.robot.serve_lola import free_port
 from naokit.vision.camera import NAO_CONTROLS, Frame, check_settings, controls_by_name, yuv_to_yuyv
 
 
@@ -73,16 +74,6 @@ def _serve(path, fixture="field", faults=None, seed=3, truth_port=None, pace=Fal
     th = threading.Thread(target=srv.serve, daemon=True)
     th.start()
     return srv, th
-
-
-def _free_port() -> int:
-    import socket
-
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def test_real_robot_options_are_checked_before_any_work(tmp_path, capsys):
@@ -189,7 +180,7 @@ def test_walk_check_on_lola_with_sim_truth_reports_every_run_and_the_spread(tmp_
     sock, out = tmp_path / "robocup", tmp_path / "day"
     faults = Faults.from_seed(3)
     _day_folder_with_calibration(out, f"lola:{sock}", faults)
-    tport = _free_port()
+    tport = free_port()
     srv, th = _serve(sock, faults=faults, seed=3, truth_port=tport)
     try:
         rc = main(["day", "--robot", f"lola:{sock}", "--out", str(out), "--only", "walk-check",
