@@ -17,7 +17,9 @@ Measures (wall time, same run, so the ratios share the machine's load):
 The worker pools are warmed up first (a warm-up job per worker imports the modules), because a
 long sweep pays the start-up of its workers (a fresh Python importing naokit and MuJoCo) once;
 the TestBench row "incl. worker start-up" shows the cold figure too. Reports the 1-minute load
-average before and after (a loaded machine shrinks every ratio).
+average before and after (a loaded machine shrinks every ratio) and, per sweep, the share of the
+machine's CPU time the hypervisor stole during the serial and the parallel run of the median pair
+(/proc/stat "steal": on a VM, two busy vCPUs may get less than two cores).
 
     nice .venv/bin/python benchmarks/executor_speedup.py [--workers 2] [--runs 6] [--steps 150]
         [--population 9] [--train-seeds 2] [--seconds 3] [--overhead-jobs 200] [--no-ray] [--json]
@@ -90,10 +92,32 @@ def _warm(modules: list[str], hold_s: float) -> int:
     return os.getpid()
 
 
+def _cpu_ticks():
+    """The machine's CPU time counters (/proc/stat, all CPUs): (steal, total) in ticks, or None
+    off Linux. Steal is time the hypervisor gave this VM's vCPUs to someone else."""
+    try:
+        with open("/proc/stat") as f:
+            vals = [int(v) for v in f.readline().split()[1:9]]
+    except (OSError, ValueError):
+        return None
+    return vals[7], sum(vals)
+
+
+class _Timed(tuple):
+    """(sweep, wall) with the share of the machine's CPU time the hypervisor stole meanwhile."""
+
+    steal_pct: float | None = None
+
+
 def _timed(jobs, executor, close=True):
+    c0 = _cpu_ticks()
     t0 = time.perf_counter()
     sweep = run_jobs(jobs, executor, close=close)
-    return sweep, time.perf_counter() - t0
+    out = _Timed((sweep, time.perf_counter() - t0))
+    c1 = _cpu_ticks()
+    if c0 and c1 and c1[1] > c0[1]:
+        out.steal_pct = round(100 * (c1[0] - c0[0]) / (c1[1] - c0[1]), 2)
+    return out
 
 
 def _warmed(executor, workers, modules):
@@ -112,15 +136,14 @@ def _pairs(jobs, parallel, repeat, first):
     """`repeat` serial/parallel pairs, interleaved so that both see the same load; returns the
     parallel sweep, the median serial and parallel walls (of the pair with the median ratio) and
     the [min, max] ratio."""
-    serial_sweep, serial_wall = first
     pairs = []
     for k in range(repeat):
-        if k:
-            serial_sweep, serial_wall = _timed(jobs, SerialExecutor())
-        sweep, wall = _timed(jobs, parallel, close=False)
-        pairs.append((serial_wall / wall, serial_wall, wall, sweep))
+        s = first if k == 0 else _timed(jobs, SerialExecutor())
+        p = _timed(jobs, parallel, close=False)
+        pairs.append((s[1] / p[1], s[1], p[1], p[0], [s.steal_pct, p.steal_pct]))
     pairs.sort(key=lambda t: t[0])
-    ratio, sw, pw, sweep = pairs[len(pairs) // 2]
+    ratio, sw, pw, sweep, steal = pairs[len(pairs) // 2]
+    _pairs.steal = steal  # hypervisor steal [%] in the median pair: serial, parallel
     return sweep, sw, pw, [round(pairs[0][0], 3), round(pairs[-1][0], 3)]
 
 
@@ -145,15 +168,18 @@ def main(argv=None) -> int:
            "workers": a.workers, "cpu_count": os.cpu_count(), "load_before": round(load0, 2)}
     tb = _testbench_jobs(a.algorithms, a.runs, a.steps, a.seed)
     tb_mods = ["naokit.vision.settings.testbench"]
-    s_sweep, s_wall = _timed(tb, SerialExecutor())
+    first = _timed(tb, SerialExecutor())
+    s_sweep = first[0]
     _, cold_wall = _timed(tb, ProcessExecutor(a.workers))  # includes starting the workers
     pex = _warmed(ProcessExecutor(a.workers), a.workers, tb_mods)
-    p_sweep, s_wall, p_wall, tb_range = _pairs(tb, pex, a.repeat, (s_sweep, s_wall))
+    p_sweep, s_wall, p_wall, tb_range = _pairs(tb, pex, a.repeat, first)
+    tb_steal = _pairs.steal
     out["testbench"] = {"jobs": len(tb), "serial_s": round(s_wall, 2), "processes_s": round(p_wall, 2),
                         "speedup": round(s_wall / p_wall, 3), "speedup_range": tb_range, "repeat": a.repeat,
                         "processes_cold_s": round(cold_wall, 2),
                         "speedup_cold": round(s_wall / cold_wall, 3),
                         "identical": _strip(s_sweep.results) == _strip(p_sweep.results),
+                        "steal_pct": tb_steal,
                         "mean_serial_run_s": round(s_wall / len(tb), 3)}
     mean_run = s_wall / len(tb)
     payload = s_sweep.results[0]
@@ -178,36 +204,40 @@ def main(argv=None) -> int:
     _, bs_wall, bp_wall, b_range = _pairs(bj, bex, a.repeat, _timed(bj, SerialExecutor()))
     bex.close()
     out["ceiling"] = {"jobs": len(bj), "serial_s": round(bs_wall, 2), "processes_s": round(bp_wall, 2),
-                      "speedup": round(bs_wall / bp_wall, 3), "speedup_range": b_range}
+                      "speedup": round(bs_wall / bp_wall, 3), "speedup_range": b_range, "steal_pct": _pairs.steal}
     wj = _walk_jobs(a.population, a.seconds, a.seed, a.train_seeds)
-    ws, ws_wall = _timed(wj, SerialExecutor())
+    wfirst = _timed(wj, SerialExecutor())
+    ws = wfirst[0]
     wex = _warmed(ProcessExecutor(a.workers), a.workers, ["naokit.walk.tuning", "naokit.walk.run", "mujoco"])
-    wp, ws_wall, wp_wall, w_range = _pairs(wj, wex, a.repeat, (ws, ws_wall))
+    wp, ws_wall, wp_wall, w_range = _pairs(wj, wex, a.repeat, wfirst)
     wex.close()
     out["walk_generation"] = {"candidates": len(wj) // a.train_seeds, "train_seeds": a.train_seeds, "jobs": len(wj),
                               "serial_s": round(ws_wall, 2), "processes_s": round(wp_wall, 2),
                               "speedup": round(ws_wall / wp_wall, 3), "speedup_range": w_range,
+                              "steal_pct": _pairs.steal,
                               "identical": [r[0] for r in ws.results] == [r[0] for r in wp.results]}
     load_after = os.getloadavg()[0]
     out["load_after"] = round(load_after, 2)
     t, w = out["testbench"], out["walk_generation"]
     rng = lambda r: f"{r[0]:.2f}-{r[1]:.2f}"  # noqa: E731
+    steal = lambda d: " / ".join("-" if v is None else f"{v:.1f}" for v in d["steal_pct"])  # noqa: E731
     out["tables"] = [{"name": "speedup", "title": f"{a.workers} workers vs serial (load {load0:.1f} before, "
                       f"{load_after:.1f} after; median of {a.repeat} interleaved pairs)",
-                      "columns": ["sweep", "jobs", "serial [s]", "parallel [s]", "speed-up", "range", "identical"],
+                      "columns": ["sweep", "jobs", "serial [s]", "parallel [s]", "speed-up", "range", "identical",
+                                  "hypervisor steal serial / parallel [%]"],
                       "rows": [["TestBench subset", t["jobs"], t["serial_s"], t["processes_s"], t["speedup"],
-                                rng(t["speedup_range"]), t["identical"]],
+                                rng(t["speedup_range"]), t["identical"], steal(t)],
                                ["TestBench subset incl. worker start-up", t["jobs"], t["serial_s"], t["processes_cold_s"],
-                                t["speedup_cold"], "one run", t["identical"]],
+                                t["speedup_cold"], "one run", t["identical"], "-"],
                                [f"walk-tuning generation ({w['candidates']} candidates x {w['train_seeds']} robots)",
                                 w["jobs"], w["serial_s"], w["processes_s"], w["speedup"], rng(w["speedup_range"]),
-                                w["identical"]]]}]
+                                w["identical"], steal(w)]]}]
     c = out["ceiling"]
     out["tables"][0]["rows"].insert(0, ["reference: pure CPU loop (this machine's ceiling)", c["jobs"], c["serial_s"],
-                                        c["processes_s"], c["speedup"], rng(c["speedup_range"]), True])
+                                        c["processes_s"], c["speedup"], rng(c["speedup_range"]), True, steal(c)])
     if "ray_s" in t:
         out["tables"][0]["rows"].append(["TestBench subset on a local Ray", t["jobs"], t["serial_s"], t["ray_s"],
-                                         t["ray_speedup"], "one run", t["ray_identical"]])
+                                         t["ray_speedup"], "one run", t["ray_identical"], "-"])
     over = [["local processes", a.overhead_jobs, t["processes_overhead_per_job_s"] * 1000,
              t["processes_overhead_pct_of_run"]]]
     if "ray_s" in t:
@@ -222,7 +252,7 @@ def main(argv=None) -> int:
         print(f"load {out['load_before']} -> {out['load_after']} on {out['cpu_count']} cores")
         for row in out["tables"][0]["rows"]:
             print(f"{row[0]:<24} {row[1]:>3} jobs  serial {row[2]:7.1f} s  parallel {row[3]:7.1f} s  "
-                  f"x{row[4]:.2f} ({row[5]})  identical {row[6]}")
+                  f"x{row[4]:.2f} ({row[5]})  identical {row[6]}  steal {row[7]} %")
         for row in out["tables"][1]["rows"]:
             print(f"overhead {row[0]:<16} {row[2]:8.2f} ms/job = {row[3]:.3f} % of a TestBench run")
     return 0
