@@ -77,12 +77,21 @@ class SimCalibration:
         }
 
 
-def make_template_robot(faults, seed: int, fixture: str = "feet"):
+def make_template_robot(faults, seed: int, fixture: str = "feet", **kw):
     from naokit.sim import SimRobot
 
     if fixture not in FIXTURES:
         raise InputError(f"--fixture: expected one of {', '.join(FIXTURES)}, got {fixture!r}")
-    return SimRobot(faults=faults, seed=seed, fixture=FIXTURES[fixture])
+    return SimRobot(faults=faults, seed=seed, fixture=FIXTURES[fixture], **kw)
+
+
+def model_prediction():
+    """The realism of the robot model's predictions (expected currents): the nominal model
+    (`ideal`) - a digital twin knows no robot's battery charge, gear play or motor temperatures,
+    whatever the realism of the robot being calibrated."""
+    from naokit.sim.realism import Realism
+
+    return Realism()
 
 
 def template_posture():
@@ -97,7 +106,8 @@ def expected_currents(fixture: str, config: CalibrationConfig, seed: int = 1000)
     On a real robot this is the same model prediction - the digital twin's expectation."""
     from naokit.sim import Faults
 
-    ref = Template(make_template_robot(Faults.none(), seed, fixture), template_posture().angles, config)
+    ref = Template(make_template_robot(Faults.none(), seed, fixture, realism=model_prediction()),
+                   template_posture().angles, config)
     ref.apply({})
     ref.hold(1.0)
     return ref.mean_currents(2.0)
@@ -179,24 +189,35 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
 
 
 def second_posture(faults, seed: int, start: dict[str, float], config: CalibrationConfig, knee: float,
-                   state_file: Path | None = None, resume: bool = False, progress: ProgressFn | None = None):
-    """The current method on `SECOND_ORDER` in the bent-knee template, from `start`."""
+                   state_file: Path | None = None, resume: bool = False, progress: ProgressFn | None = None,
+                   clamp: str = "rigid", reference: str = "model"):
+    """The current method on `SECOND_ORDER` in the bent-knee template, from `start`.
+
+    `clamp`: "rigid" (default) = the template's three clamps as stiff as a metal template
+    (`naokit.sim.bent_template.CLAMP_SOLIMP`), "soft" = MuJoCo's default weld softness (the
+    first version: the clamped chain yields along the two legs' common knee-bend pattern).
+    `reference`: the expected currents from the nominal robot model ("model", default) or from a
+    reference robot as varied as the calibrated one ("robot", the first version)."""
     from dataclasses import replace
 
     from naokit.sim import Faults
-    from naokit.sim.bent_template import bent_posture, bent_template_robot
+    from naokit.sim.bent_template import CLAMP_SOLIMP, bent_posture, bent_template_robot
+
+    if clamp not in ("rigid", "soft") or reference not in ("model", "robot"):
+        raise InputError(f"second posture: clamp rigid|soft and reference model|robot, got {clamp!r}, {reference!r}")
+    solimp = CLAMP_SOLIMP if clamp == "rigid" else None
 
     if SECOND_MODE == "pattern":  # the strain along the pattern is small: longer current averages
         cfg = replace(config, range=math.radians(SECOND_PATTERN_RANGE_DEG), average_s=SECOND_PATTERN_AVERAGE_S)
     else:
         cfg = replace(config, order=list(SECOND_ORDER), range=math.radians(SECOND_RANGE_DEG))
     if knee == 0.0:  # the equal-information control: the same sweeps in the straight template
-        def make(f, s):
-            return make_template_robot(f, s, "torso")
+        def make(f, s, **kw):
+            return make_template_robot(f, s, "torso", **kw)
         posture = template_posture().angles
     else:
-        def make(f, s):
-            return bent_template_robot(f, s, knee)
+        def make(f, s, **kw):
+            return bent_template_robot(f, s, knee, solimp=solimp, **kw)
         posture = bent_posture(knee).angles
     tpl = Template(make(faults, seed), posture, cfg)
     sf = None if state_file is None else Path(state_file).with_suffix(".second.json")
@@ -207,7 +228,8 @@ def second_posture(faults, seed: int, start: dict[str, float], config: Calibrati
     # matched: with the knees bent the legs' own weight loads the knees and hips, so the least
     # current is not at the true offset; the currents are matched to those of a calibrated
     # robot in the same template (the model's expectation, as `expected_currents`)
-    ref = Template(make(Faults.none(), 1000), posture, cfg)
+    ref = Template(make(Faults.none(), 1000, **({"realism": model_prediction()} if reference == "model" else {})),
+                   posture, cfg)
     ref.apply({})
     ref.hold(1.0)
     expected = ref.mean_currents(2.0)

@@ -24,6 +24,9 @@ from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
 
 DEFAULT_KNEE = math.radians(40.0)
 WELDS = ("template_left", "template_right", "template_torso")
+# MuJoCo solimp (dmin, dmax, width) of the three clamps. MuJoCo's default (0.9, 0.95, 0.001)
+# lets the clamped chain yield under the servos' own forces; a metal template does not.
+CLAMP_SOLIMP = (0.99, 0.999, 0.001)
 
 
 def bent_posture(knee: float = DEFAULT_KNEE, base=None):
@@ -51,7 +54,7 @@ def _qpos_address(m, joint: str) -> int:
     return int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, joint)])
 
 
-def bent_template_robot(faults, seed: int, knee: float = DEFAULT_KNEE, **kw):
+def bent_template_robot(faults, seed: int, knee: float = DEFAULT_KNEE, solimp=CLAMP_SOLIMP, **kw):
     """A `SimRobot` clamped (feet and torso) in the bent-knee template (module docstring)."""
     from naokit.sim import SimRobot
 
@@ -80,6 +83,8 @@ def bent_template_robot(faults, seed: int, knee: float = DEFAULT_KNEE, **kw):
         q = np.zeros(4)
         mujoco.mju_negQuat(q, d.xquat[b])
         m.eq_data[i, 6:10] = q
+        if solimp is not None:
+            m.eq_solimp[i, :3] = solimp
     # the robot as `place` left it (arms, head at the posture minus their encoder errors), legs
     # and torso moved into the bent template; the servos hold the bent posture from the first cycle
     state = robot.data.qpos.copy()

@@ -1,0 +1,147 @@
+"""The day's leg calibration on fresh robots: the second posture's clamp and reference compared.
+
+Per robot (the day's simulated robot of that seed, `naokit.day.robots.SimDayRobot`: its encoder
+offsets N(0, 1 deg), realism as the day's, default realistic): the first posture exactly as the
+day runs it (the current method in the torso-clamped straight template, warm start from the
+sensor method), then from that same result the second posture (the two knee-bend patterns swept
+with the knees bent 60 deg, `naokit.calibrate.run.second_posture`) in four variants:
+
+- clamp `rigid` / `soft`: the template's clamps as stiff as a metal template
+  (`naokit.sim.bent_template.CLAMP_SOLIMP`) or MuJoCo's default weld softness, under which the
+  clamped chain yields along the two legs' common knee-bend pattern;
+- reference `model` / `robot`: the currents a calibrated robot draws, from the nominal robot
+  model or from a reference robot as varied (battery, motor temperatures, gear play) as the
+  calibrated one.
+
+`soft` + `robot` is the day before this benchmark; `rigid` + `model` the day's default now.
+Errors against the injected encoder offsets over ALL 11 leg motors, and along each leg's
+knee-bend pattern (hip -a, knee +2a, ankle -a; unit length), split into the two legs' common
+(symmetric) and opposite (antisymmetric) parts. Tuning seed: 24 (the diagnosis); seeds 25-30 were
+never used while building.
+
+    naokit bench legs_fresh --args="--seeds 25 26 27 28 29 30 --jobs 2"
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from naokit import cli_common as cc
+from naokit.benchmark import run_script
+from naokit.executor import Job, add_executor_options, executor_from_args, run_jobs
+
+VARIANTS = {"soft/robot": "soft clamp, reference robot (the day before)",
+            "soft/model": "soft clamp, model reference",
+            "rigid/robot": "rigid clamp, reference robot",
+            "rigid/model": "rigid clamp, model reference (the day's default)"}
+TARGET_DEG = 0.25
+KNEE_DEG = 60.0
+
+
+def _errors(est: dict, truth: dict) -> dict:
+    from naokit.calibrate.procedures import LEG_MOTORS
+
+    err = {j: math.degrees(est[j] - truth[j]) for j in LEG_MOTORS}
+    kb = {s: (-err[f"{s}HipPitch"] + 2 * err[f"{s}KneePitch"] - err[f"{s}AnklePitch"]) / math.sqrt(6.0) for s in "LR"}
+    return {"rms_all_deg": float(np.sqrt(np.mean(np.square(list(err.values()))))),
+            "max_deg": float(max(abs(v) for v in err.values())), "error_deg": err,
+            "knee_bend_deg": kb, "knee_bend_common_deg": (kb["L"] + kb["R"]) / math.sqrt(2.0),
+            "knee_bend_opposite_deg": (kb["L"] - kb["R"]) / math.sqrt(2.0)}
+
+
+def one_robot(seed: int, realism: str, variants: list[str]) -> dict:
+    from naokit.calibrate.config import load_config
+    from naokit.calibrate.run import calibrate_sim, second_posture
+    from naokit.day.robots import SimDayRobot
+    from naokit.sim.realism import parse, use
+
+    with use(parse(realism)):
+        faults = SimDayRobot(seed).faults
+        t0 = time.process_time()
+        first = calibrate_sim("currents", faults, seed=seed, fixture="torso", init="sensors")
+        rows = {"straight": {**_errors(first.estimated, first.true), "sim_s": first.sim_seconds,
+                             "cpu_s": time.process_time() - t0}}
+        for v in variants:
+            clamp, reference = v.split("/")
+            t0 = time.process_time()
+            r = second_posture(faults, seed, dict(first.estimated), load_config(), math.radians(KNEE_DEG),
+                               clamp=clamp, reference=reference)
+            rows[v] = {**_errors(r.offsets, first.true), "sim_s": first.sim_seconds + r.sim_seconds,
+                       "cpu_s": rows["straight"]["cpu_s"] + time.process_time() - t0}
+    return {"seed": seed, "realism": realism, "true_deg": {j: math.degrees(v) for j, v in first.true.items()},
+            "variants": rows}
+
+
+def options(ap) -> None:
+    ap.add_argument("--seeds", type=cc.seed, nargs="+", default=[25, 26, 27, 28, 29, 30],
+                    help="robot seeds (default 25-30: held out; 24 was the tuning seed)")
+    ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
+                    help="the simulated robot's realism (default: realistic, as the day)")
+    ap.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=list(VARIANTS), help="(default: all)")
+    ap.add_argument("--jobs", type=cc.positive_int(2), default=None, help="same as --workers (at most 2)")
+    add_executor_options(ap)
+
+
+def _rms(v) -> float:
+    return round(float(np.sqrt(np.mean(np.square(v)))), 3)
+
+
+def run(a, progress) -> dict:
+    if len(set(a.seeds)) != len(a.seeds):
+        from naokit.errors import InputError
+
+        raise InputError("--seeds: a seed appears twice")
+    if a.workers is None:
+        a.workers = a.jobs if a.jobs is not None else 1
+    executor = executor_from_args(a, len(a.seeds))
+    done: list[dict] = []
+    sweep = run_jobs([Job(f"robot={s}", one_robot, (s, a.realism, a.variants), seed=s) for s in a.seeds], executor,
+                     on_result=lambda job, row: (done.append(row), progress(f"robot {row['seed']} done")),
+                     progress=True)
+    for f in sweep.failures:
+        progress(f"robot {f['seed']} FAILED: {f['error']}")
+    done.sort(key=lambda r: r["seed"])
+    seeds = [r["seed"] for r in done]
+    names = {"straight": "straight template only", **{v: VARIANTS[v] for v in a.variants}}
+    rows = []
+    for v, label in names.items():
+        got = [r["variants"][v] for r in done]
+        if not got:
+            continue
+        ok = sum(1 for g in got if g["rms_all_deg"] <= TARGET_DEG)
+        rows.append([label, len(got), _rms([g["rms_all_deg"] for g in got]),
+                     round(max(g["rms_all_deg"] for g in got), 3), f"{ok} of {len(got)}",
+                     _rms([g["knee_bend_common_deg"] for g in got]), _rms([g["knee_bend_opposite_deg"] for g in got]),
+                     round(float(np.mean([g["sim_s"] for g in got])), 0)])
+    summary = {"name": "variants",
+               "title": f"the day's leg calibration on {len(done)} fresh robots (seeds {', '.join(map(str, seeds))}; "
+                        f"held out, tuning seed 24), realism {a.realism}, knees bent {KNEE_DEG:.0f} deg in the second "
+                        f"posture; target <= {TARGET_DEG} deg RMS over all 11",
+               "columns": ["calibration", "robots", "RMS error, all 11 [deg]", "worst robot [deg]",
+                           f"robots <= {TARGET_DEG} deg", "knee-bend error, both legs in common [deg]",
+                           "knee-bend error, legs opposite [deg]", "robot seconds"],
+               "rows": rows}
+    per = {"name": "robots",
+           "title": "per robot: RMS error over all 11 [deg] (hard cases: above the target, marked *)",
+           "columns": ["robot seed", *names.values()],
+           "rows": [[r["seed"], *(f"{r['variants'][v]['rms_all_deg']:.3f}"
+                                  + (" *" if r["variants"][v]["rms_all_deg"] > TARGET_DEG else "")
+                                  for v in names)] for r in done]}
+    return {"seeds": seeds, "scene_set": "the day's simulated robots (factory encoder offsets N(0, 1 deg)), "
+                                         "torso-clamped templates straight and with the knees bent",
+            "tuning_seeds": [24], "realism": a.realism, "robots": done, "failures": sweep.failures,
+            "tables": [summary, per]}
+
+
+def text(res: dict) -> str:
+    out = []
+    for t in res["tables"]:
+        out += [t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"]), ""]
+    return "\n".join(out)
+
+
+if __name__ == "__main__":
+    raise SystemExit(run_script(__doc__, options, run, text, seed_default=None))
