@@ -14,6 +14,7 @@ with the knees bent 60 deg, `naokit.calibrate.run.second_posture`) in four varia
   calibrated one.
 
 `soft` + `robot` is the day before this benchmark; `rigid` + `model` the day's default now.
+`--realism-off SOURCE ...` switches realism sources off (how the tuning seed was diagnosed).
 Errors against the injected encoder offsets over ALL 11 leg motors, and along each leg's
 knee-bend pattern (hip -a, knee +2a, ankle -a; unit length), split into the two legs' common
 (symmetric) and opposite (antisymmetric) parts. Tuning seed: 24 (the diagnosis); seeds 25-30 were
@@ -52,13 +53,13 @@ def _errors(est: dict, truth: dict) -> dict:
             "knee_bend_opposite_deg": (kb["L"] - kb["R"]) / math.sqrt(2.0)}
 
 
-def one_robot(seed: int, realism: str, variants: list[str]) -> dict:
+def one_robot(seed: int, realism: str, variants: list[str], off: list[str] | None = None) -> dict:
     from naokit.calibrate.config import load_config
     from naokit.calibrate.run import calibrate_sim, second_posture
     from naokit.day.robots import SimDayRobot
     from naokit.sim.realism import parse, use
 
-    with use(parse(realism)):
+    with use(parse(realism, off)):
         faults = SimDayRobot(seed).faults
         t0 = time.process_time()
         first = calibrate_sim("currents", faults, seed=seed, fixture="torso", init="sensors")
@@ -71,7 +72,7 @@ def one_robot(seed: int, realism: str, variants: list[str]) -> dict:
                                clamp=clamp, reference=reference)
             rows[v] = {**_errors(r.offsets, first.true), "sim_s": first.sim_seconds + r.sim_seconds,
                        "cpu_s": rows["straight"]["cpu_s"] + time.process_time() - t0}
-    return {"seed": seed, "realism": realism, "true_deg": {j: math.degrees(v) for j, v in first.true.items()},
+    return {"seed": seed, "realism": parse(realism, off).label(), "true_deg": {j: math.degrees(v) for j, v in first.true.items()},
             "variants": rows}
 
 
@@ -80,6 +81,8 @@ def options(ap) -> None:
                     help="robot seeds (default 25-30: held out; 24 was the tuning seed)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="the simulated robot's realism (default: realistic, as the day)")
+    ap.add_argument("--realism-off", nargs="+", default=None, metavar="SOURCE",
+                    help="switch realism sources off (naokit.sim.realism.SOURCES), e.g. battery temperature")
     ap.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=list(VARIANTS), help="(default: all)")
     ap.add_argument("--jobs", type=cc.positive_int(2), default=None, help="same as --workers (at most 2)")
     add_executor_options(ap)
@@ -94,11 +97,14 @@ def run(a, progress) -> dict:
         from naokit.errors import InputError
 
         raise InputError("--seeds: a seed appears twice")
+    from naokit.sim.realism import parse
+
+    label = parse(a.realism, a.realism_off).label()  # validates the sources
     if a.workers is None:
         a.workers = a.jobs if a.jobs is not None else 1
     executor = executor_from_args(a, len(a.seeds))
     done: list[dict] = []
-    sweep = run_jobs([Job(f"robot={s}", one_robot, (s, a.realism, a.variants), seed=s) for s in a.seeds], executor,
+    sweep = run_jobs([Job(f"robot={s}", one_robot, (s, a.realism, a.variants, a.realism_off), seed=s) for s in a.seeds], executor,
                      on_result=lambda job, row: (done.append(row), progress(f"robot {row['seed']} done")),
                      progress=True)
     for f in sweep.failures:
@@ -118,7 +124,7 @@ def run(a, progress) -> dict:
                      round(float(np.mean([g["sim_s"] for g in got])), 0)])
     summary = {"name": "variants",
                "title": f"the day's leg calibration on {len(done)} fresh robots (seeds {', '.join(map(str, seeds))}; "
-                        f"held out, tuning seed 24), realism {a.realism}, knees bent {KNEE_DEG:.0f} deg in the second "
+                        f"held out, tuning seed 24), realism {label}, knees bent {KNEE_DEG:.0f} deg in the second "
                         f"posture; target <= {TARGET_DEG} deg RMS over all 11",
                "columns": ["calibration", "robots", "RMS error, all 11 [deg]", "worst robot [deg]",
                            f"robots <= {TARGET_DEG} deg", "knee-bend error, both legs in common [deg]",
@@ -132,7 +138,7 @@ def run(a, progress) -> dict:
                                   for v in names)] for r in done]}
     return {"seeds": seeds, "scene_set": "the day's simulated robots (factory encoder offsets N(0, 1 deg)), "
                                          "torso-clamped templates straight and with the knees bent",
-            "tuning_seeds": [24], "realism": a.realism, "robots": done, "failures": sweep.failures,
+            "tuning_seeds": [24], "realism": label, "robots": done, "failures": sweep.failures,
             "tables": [summary, per]}
 
 
