@@ -92,3 +92,64 @@ def test_set_state_restarts_the_encoders_at_the_new_true_angles():
     assert robot._command == pytest.approx(hold)
     with pytest.raises(InputError, match="set_state"):
         robot.set_state(qpos[:-1], hold)
+
+
+def _common_knee_bend(a: float) -> Faults:
+    off = np.zeros(len(JOINT_NAMES))
+    for s in "LR":
+        for j, w in (("HipPitch", -1.0), ("KneePitch", 2.0), ("AnklePitch", -1.0)):
+            off[JOINT_INDEX[s + j]] = w * a
+    return Faults(off)
+
+
+def test_the_rigid_clamp_strains_the_chain_along_both_legs_common_knee_bend():
+    """Truth: the same knee-bend error injected in both legs. A perfectly rigid template would
+    answer with the servos' full torque kp x offset (position servo: torque = kp x position
+    error); MuJoCo's default weld softness lets the clamped chain yield to about a tenth of that,
+    the rigid clamp (CLAMP_SOLIMP, the default) holds it at least twice as well."""
+    from naokit.sim.model import ModelParams
+
+    a = math.radians(0.5)
+    p = bent_posture(KNEE)
+    full = ModelParams().kp_leg * a * math.sqrt(12.0)  # |kp x offset| over the 6 pitch joints
+    resp = {}
+    for clamp, kw in (("rigid", {}), ("soft", {"solimp": None})):
+        d = _leg_torques(bent_template_robot(_common_knee_bend(a), 0, KNEE, **kw), p) - \
+            _leg_torques(bent_template_robot(Faults.none(), 0, KNEE, **kw), p)
+        resp[clamp] = float(np.linalg.norm(d)) / full
+    assert resp["rigid"] > 0.15
+    assert resp["rigid"] > 2.0 * resp["soft"]
+
+
+def test_second_posture_options_are_checked():
+    from naokit.calibrate.config import load_config
+    from naokit.calibrate.run import second_posture
+
+    with pytest.raises(InputError, match="clamp"):
+        second_posture(Faults.none(), 0, {}, load_config(), KNEE, clamp="steel")
+    with pytest.raises(InputError, match="reference"):
+        second_posture(Faults.none(), 0, {}, load_config(), KNEE, reference="guess")
+
+
+@pytest.mark.slow
+def test_second_posture_finds_a_knee_bend_error_the_straight_template_left_on_a_realistic_robot():
+    """Truth: injected encoder offsets (seed 5) on a realistic robot (battery, motor temperatures,
+    gear play and friction, sensor noise). The second posture starts from the truth moved by
+    1 deg along both legs' knee-bend pattern (what the straight template cannot see) and must
+    at least halve that error in each leg and meet the day's target (<= 0.25 deg RMS over all 11)."""
+    from naokit.calibrate.config import load_config
+    from naokit.calibrate.procedures import LEG_MOTORS, knee_bend_patterns
+    from naokit.calibrate.run import second_posture, true_calibration
+    from naokit.sim.realism import Realism
+
+    faults = Faults.from_seed(5)
+    truth = true_calibration(faults)
+    start = dict(truth)
+    for u in knee_bend_patterns().values():
+        for j, w in u.items():
+            start[j] -= w * math.radians(1.0)
+    res = second_posture(faults, 5, start, load_config(), math.radians(60.0), realism=Realism("realistic"))
+    err = {j: math.degrees(res.offsets[j] - truth[j]) for j in LEG_MOTORS}
+    kb = {s: (-err[f"{s}HipPitch"] + 2 * err[f"{s}KneePitch"] - err[f"{s}AnklePitch"]) / math.sqrt(6.0) for s in "LR"}
+    assert max(abs(v) for v in kb.values()) < 0.5, kb
+    assert math.sqrt(np.mean(np.square(list(err.values())))) <= 0.25, err

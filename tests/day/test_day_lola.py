@@ -94,11 +94,13 @@ def test_camera_settings_on_lola_need_the_regions_page_file(tmp_path, capsys, mo
     out = tmp_path / "day"
     rc = main(["day", "--robot", f"lola:{tmp_path / 'robocup'}", "--camera-top", "/dev/video-top", "--out", str(out),
                "--only", "camera-settings"])
-    assert rc == 1
+    assert rc == 2  # an expected failure: one line, exit 2 (naokit's convention)
     err = capsys.readouterr()
     assert "regions page" in err.out + err.err and "Traceback" not in err.err
     rec = json.loads((out / "stages" / "camera-settings.json").read_text())
     assert rec["status"] == "failed" and "--camera-regions" in rec["error"]
+    html = (out / "report.html").read_text()
+    assert "failed" in html and "--camera-regions" in html  # the report shows what failed and why
 
 
 @pytest.mark.slow

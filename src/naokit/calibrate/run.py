@@ -190,14 +190,15 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
 
 def second_posture(faults, seed: int, start: dict[str, float], config: CalibrationConfig, knee: float,
                    state_file: Path | None = None, resume: bool = False, progress: ProgressFn | None = None,
-                   clamp: str = "rigid", reference: str = "model"):
+                   clamp: str = "rigid", reference: str = "model", realism=None):
     """The current method on `SECOND_ORDER` in the bent-knee template, from `start`.
 
     `clamp`: "rigid" (default) = the template's three clamps as stiff as a metal template
     (`naokit.sim.bent_template.CLAMP_SOLIMP`), "soft" = MuJoCo's default weld softness (the
     first version: the clamped chain yields along the two legs' common knee-bend pattern).
     `reference`: the expected currents from the nominal robot model ("model", default) or from a
-    reference robot as varied as the calibrated one ("robot", the first version)."""
+    reference robot as varied as the calibrated one ("robot", the first version). `realism`: the
+    calibrated robot's (default: the running command's)."""
     from dataclasses import replace
 
     from naokit.sim import Faults
@@ -219,7 +220,7 @@ def second_posture(faults, seed: int, start: dict[str, float], config: Calibrati
         def make(f, s, **kw):
             return bent_template_robot(f, s, knee, solimp=solimp, **kw)
         posture = bent_posture(knee).angles
-    tpl = Template(make(faults, seed), posture, cfg)
+    tpl = Template(make(faults, seed, **({} if realism is None else {"realism": realism})), posture, cfg)
     sf = None if state_file is None else Path(state_file).with_suffix(".second.json")
     state = None
     if resume and sf is not None and sf.exists():

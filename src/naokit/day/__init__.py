@@ -122,7 +122,7 @@ def _run(args) -> int:
     if failed:
         say(f"naokit day: stage {failed[0].name} failed: {failed[0].error} - the finished stages are kept; "
             "fix the cause and run the same command again to resume")
-        return 1
+        return 2
     return 0
 
 

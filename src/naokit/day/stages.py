@@ -45,6 +45,9 @@ LEGS_METHOD, LEGS_FIXTURE, LEGS_INIT = "currents", "torso", "sensors"
 WALK_RUNS, WALK_RUNS_REAL, WALK_DISTANCE_MM, WALK_SPEED_MM_S = 8, 3, 1500.0, 150.0
 # legs: the second posture (bent knees, naokit.sim.bent_template) on the simulator
 LEGS_SECOND_KNEE_DEG = 60.0
+# what a real robot's day cannot see (only the straight template exists there)
+UNOBSERVED_REAL = ("each leg's knee-bend pattern (hip pitch -a, knee +2a, ankle pitch -a), invisible to the "
+                   "straight template; the bent-knee second posture exists only in the simulator")
 
 
 @dataclass
@@ -147,9 +150,10 @@ def _legs_real(ctx: DayContext) -> StageOutput:
     for j, v in res.offsets.items():
         off[JOINT_INDEX[j]] = v
     numbers = {"method": LEGS_METHOD, "init": LEGS_INIT, "estimated_deg": {j: math.degrees(v) for j, v in res.offsets.items()},
-               "evaluations": res.evaluations, "sim_seconds": res.sim_seconds}
+               "evaluations": res.evaluations, "sim_seconds": res.sim_seconds, "unobserved": UNOBSERVED_REAL}
     return StageOutput([JointCalibration(JC(off), comment="naokit day: legs currents (real robot)")],
-                       f"{LEGS_METHOD} method on the robot: {res.evaluations} measurements", numbers)
+                       f"{LEGS_METHOD} method on the robot: {res.evaluations} measurements; NOT observed: "
+                       f"{UNOBSERVED_REAL}", numbers)
 
 
 def legs(ctx: DayContext, inputs) -> StageOutput:
@@ -188,7 +192,10 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
     rest = sum(v * v for v in err.values()) - sum(v * v for v in knee_bend.values())
     rms_rest = math.sqrt(max(rest, 0.0) / len(LEG_MOTORS))
     numbers = {"method": LEGS_METHOD, "fixture": LEGS_FIXTURE, "init": LEGS_INIT,
-               "second_posture_knee_deg": LEGS_SECOND_KNEE_DEG,
+               "second_posture_knee_deg": LEGS_SECOND_KNEE_DEG, "second_posture_clamp": "rigid",
+               "expected_currents": "nominal robot model",
+               "knee_bend_common_error_deg": (knee_bend["L"] + knee_bend["R"]) / math.sqrt(2.0),
+               "knee_bend_opposite_error_deg": (knee_bend["L"] - knee_bend["R"]) / math.sqrt(2.0),
                "rms_all_deg": res.rms_all_deg, "factory_rms_all_deg": factory_all,
                "max_error_deg": max(abs(v) for v in err.values()),
                "estimated_deg": {j: math.degrees(v) for j, v in res.estimated.items()},
