@@ -4,25 +4,33 @@
 The key postures are naokit's own, written for this robot's joint ranges and torques after
 the sequence the teams' published get-up motions follow (B-Human/NaoTH: arms take the weight,
 legs are pulled under the body, the robot rocks back onto its feet into a deep squat, then
-stands up); from the back the robot first sits up on its arms behind it and then moves into
-the same squat.
+stands up); from the back the robot first sits up on its arms behind it, spreads its legs like
+a frog and tips forwards over them onto its front, and the front get-up follows (the teams'
+other route from the back, rolling onto the front first; the sit-up is B-Human's: hips bridged
+so the arms get under the back, then elbows and hips together).
 
 Closed loop: the key frames after the rock back carry an abort gate (`KeyFrame.abort_tilt`):
 when the IMU says the body is falling instead of rising (tilt beyond `ABORT_TILT`, or beyond
 `FACE_DOWN_TILT` while rocking back), the motion stops, the fall guard's safe fall
 (`naokit.motion.fall.FallGuard`) takes over until the robot lies still, and the next attempt
-starts from the side it now lies on with the next rock-back variant (`ROCK_BACK`).
+starts from the side it now lies on with the next rock-back variant (`ROCK_BACK`). While the
+squat closes and the robot stands, the hips get sagittal feedback from the IMU pitch
+(`KeyFrame.balance`, `BALANCE`): a torso pitching forwards is righted before it tips the robot
+over. The back motion's tip onto the front is gated on the IMU pitch (`pitch_above`).
 
 `lying_side(imu) -> "front" | "back" | None` tells the side from the IMU angles;
 `getup_frames(side, variant=0) -> list[KeyFrame]`; `GetUp(robot)` chooses the side from the IMU
-and plays the motion (`cycle()` True while it runs, `side`, `player`, `attempts`, `aborts`).
+and plays the motion (`cycle()` True while it runs, `side`, `first_side`, `player`, `attempts`,
+`aborts`, `rolls`, `done`).
 """
 
 from __future__ import annotations
 
 import math
 
-from naokit.motion.fall import FallGuard
+import numpy as np
+
+from naokit.motion.fall import STILL_RATE, STILL_S, FallGuard
 from naokit.motion.keyframes import KeyFrame, KeyframePlayer, pose, stiffness
 from naokit.robot.port import Robot
 from naokit.robot.postures import posture
@@ -30,6 +38,9 @@ from naokit.robot.postures import posture
 SIDES = ("front", "back")
 LYING_TILT = math.radians(50.0)  # pitch beyond this (IMU angleY) = lying on the front/back
 SAFE_FALL_MAX_S = 1.5  # [s] at most this long in the safe fall after an aborted motion
+SETTLE_MAX_S = 1.0  # [s] at most this long waiting for the body to be still between two motions
+# the back motion ends with the robot tipped onto its front: chest down at least this far (IMU pitch)
+ROLLED_TILT = math.radians(25.0)
 
 
 def lying_side(imu) -> str | None:
@@ -40,9 +51,15 @@ def lying_side(imu) -> str | None:
     return None
 
 
+# sagittal feedback (naokit.motion.keyframes.KeyFrame.balance) while closing the squat and standing up
+# (P [rad/rad], D [rad s/rad]; chosen on tuning seeds 1-30: front 29/30 at the first attempt or after one
+# retry, against 28/30 without it - the failures had been robots falling forwards out of the squat)
+BALANCE = (0.5, 0.05)
+
+
 def _stand_frames(after_squat: float = 0.8) -> list[KeyFrame]:
     stand = posture("walkingStand")
-    return [KeyFrame(after_squat, stand.angles, stiffness(1.0, 0.8), "stand")]
+    return [KeyFrame(after_squat, stand.angles, stiffness(1.0, 0.8), "stand", balance=BALANCE)]
 
 
 # the rock back from the crouch (hands and feet on the floor) onto the feet, in three variants:
@@ -82,22 +99,29 @@ def _front(variant: int = 0) -> list[KeyFrame]:
         KeyFrame(0.4, pose((0, 0), (90, 30, 0, -2, 0, 0), (-40, 0, -60, 121, -41, 0)), s, "sit wide",
                  abort_tilt=ABORT_TILT),
         KeyFrame(0.5, pose((0, 0), (90, 7, 0, -2, 0, 0), (0, 0, -55, 121, -67, 0)), s, "squat closed",
-                 abort_tilt=ABORT_TILT),
+                 abort_tilt=ABORT_TILT, balance=BALANCE),
     ] + _stand_frames(0.6)
 
 
 def _back() -> list[KeyFrame]:
+    """From the back: sit up on the arms behind the body, then tip forwards over frog-spread
+    legs onto the front (the front get-up follows, see `GetUp`). The arms cannot sit the robot
+    up alone (shoulder pitch 1.33 N m) and hip flexion alone lifts the lighter legs: the hips
+    first bridge so the arms get under the back, then elbows and hips work together."""
     s = stiffness(1.0, 1.0)
+    soft_legs = stiffness(0.94, 1.0)  # the hips must not lift the legs while the arms push
+    tucked = (119, 8.5, -22.5, -88, 0, 0)
     return [
-        KeyFrame(0.4, pose((0, 30), (119, 8, 17, -88, 0, 0), (0, 0, 27, 90, 0, 0)), s, "hips up"),
-        KeyFrame(0.35, pose((0, 30), (119, 8, 17, -88, 0, 0), (0, 0, 15, 20, 52, 0)), s, "legs out"),
-        KeyFrame(0.2, pose((0, 30), (119, 8, 17, -88, 0, 0), (0, 0, -20, 20, 52, 0)), s, "legs out 2"),
-        KeyFrame(0.5, pose((0, 22), (119, 8, 17, -60, 0, 0), (0, 0, -65, 60, 50, 0)), s, "sit up"),
-        KeyFrame(0.4, pose((0, 22), (119, 8, 17, -60, 0, 0), (-40, 10, -65, 121, 0, 0)), s, "feet in"),
-        KeyFrame(0.5, pose((0, 0), (119, 8, 17, -20, 0, 0), (-65, 20, -88, 121, -60, 0)), s, "lean forward"),
-        KeyFrame(0.4, pose((0, 0), (90, 30, 0, -2, 0, 0), (-40, 0, -60, 121, -41, 0)), s, "sit wide"),
-        KeyFrame(0.4, pose((0, 0), (90, 7, 0, -2, 0, 0), (0, 0, -55, 121, -67, 0)), s, "squat closed"),
-    ] + _stand_frames(0.6)
+        KeyFrame(0.4, pose((0, 29), tucked, (0, 0, 27, 90, 0, 0)), s, "bridge"),
+        KeyFrame(0.45, pose((0, 29), tucked, (0, 0, -30, 4, 0, 0)), s, "arms under"),
+        KeyFrame(0.63, pose((0, 29), (116, 8, 90, -32.5, 0, 0), (0, 0, -65.5, 0, -60, 0)), soft_legs, "push up"),
+        KeyFrame(0.47, pose((0, 29), (119, 8, 90, -2, 0, 0), (0, 0, -85, 0, -60, 0)), soft_legs, "sit"),
+        KeyFrame(0.35, pose((0, 29.0), (-40.5, 2.0, 90, -17.0, 0, 0), (-59.5, 19.5, -78.5, 80.5, -9.5, 40.5)), s,
+                 "frog legs"),
+        KeyFrame(1.0, pose((0, -6.0), (-60.0, -2.5, 90, -2.0, 0, 0), (-65.0, 45.0, -75.0, 11.5, -68.0, -2.5)), s,
+                 "tip forwards", pitch_above=math.radians(65.0), max_hold=1.0),
+        KeyFrame(0.8, pose((0, -20), (90, 40, -90, -30, 0, 0), (0, 0, 0, 0, 0, 0)), stiffness(0.8, 0.15), "lie flat"),
+    ]
 
 
 def getup_frames(side: str, variant: int = 0) -> list[KeyFrame]:
@@ -110,32 +134,50 @@ def getup_frames(side: str, variant: int = 0) -> list[KeyFrame]:
 
 
 class GetUp:
-    """Stand up from lying: the side from the IMU, then the key frames of that side. When a
-    motion is aborted (safe fall, see the module docstring) or ends with the robot still lying
-    (the IMU pitch beyond `LYING_TILT`), it tries again from the side it now lies on with the
-    next variant, up to `attempts` motions in all."""
+    """Stand up from lying: the side from the IMU, then the key frames of that side. From the
+    back the get-up has two motions: the back motion sits up and tips the robot onto its front,
+    then (once it lies still, `SETTLE_MAX_S`) the front motion stands it up - one attempt.
+    When a motion is aborted (safe fall, see the module docstring) or ends with the robot still
+    lying (the IMU pitch beyond `LYING_TILT`), it tries again from the side it now lies on with
+    the next variant, up to `attempts` attempts in all. `first_side` is the side read at the
+    start, `side` the side of the motion playing now."""
 
     def __init__(self, robot: Robot, side: str | None = None, attempts: int = 3) -> None:
         self.robot = robot
         self.side = side or lying_side(robot.imu())
+        self.first_side = self.side
         self.attempts = 0
         self.max_attempts = int(attempts)
         self.player = None
         self.falling: FallGuard | None = None  # the safe fall after an aborted motion
         self.falling_t = 0.0
+        self.settle_t: float | None = None  # waiting for the body to be still between two motions
+        self._still = 0.0
         self.aborts = 0
+        self.rolls = 0  # back motions that ended with the robot on its front
+        self.finished = False  # the last motion has ended (standing, or given up after `attempts`)
         if self.side:
             self._begin(self.side)
 
-    def _begin(self, side: str) -> None:
+    def _begin(self, side: str, new_attempt: bool = True) -> None:
         self.side = side
-        self.player = KeyframePlayer(self.robot, getup_frames(side, self.attempts))
-        self.attempts += 1
+        self.player = KeyframePlayer(self.robot, getup_frames(side, self.attempts - (0 if new_attempt else 1)))
+        if new_attempt:
+            self.attempts += 1
         self.falling = None
+        self.settle_t = None
+
+    def _settled(self) -> bool:
+        """Hold the last posture until the gyro is quiet for `STILL_S` (at most `SETTLE_MAX_S`)."""
+        self.player.cycle()  # a finished motion holds its last key posture
+        rate = float(np.linalg.norm(np.asarray(self.robot.imu().gyro, dtype=float)))
+        self._still = self._still + self.robot.dt if rate < STILL_RATE else 0.0
+        self.settle_t += self.robot.dt
+        return self._still >= STILL_S or self.settle_t >= SETTLE_MAX_S
 
     def cycle(self) -> bool:
         """One control cycle; False once the last motion has ended (standing or given up)."""
-        if self.player is None:
+        if self.player is None or self.finished:
             return False
         if self.falling is not None:  # an aborted motion: safe fall, then try again once still
             self.falling.cycle()
@@ -143,6 +185,13 @@ class GetUp:
                 self.falling_t += self.robot.dt
                 return True
             self.falling = None
+        elif self.settle_t is not None:
+            if not self._settled():
+                return True
+            self.settle_t = None
+            self.rolls += 1
+            self._begin("front", new_attempt=False)  # the back get-up goes on from the front
+            return self.player.cycle()
         elif self.player.cycle():
             return True
         elif self.player.aborted:
@@ -150,15 +199,17 @@ class GetUp:
             self.falling, self.falling_t = FallGuard(self.robot), 0.0
             self.falling.cycle()
             return True
+        elif self.side == "back" and float(self.robot.imu().angle_y) > ROLLED_TILT:
+            self.settle_t, self._still = 0.0, 0.0  # tipped onto the front: settle, then the front motion
+            return True
         again = lying_side(self.robot.imu())
         if again is not None and self.attempts < self.max_attempts:
             self._begin(again)
             return self.player.cycle()
+        self.finished = True
         return False
 
     @property
     def done(self) -> bool:
-        return self.player is None or (self.player.done and self.falling is None and not self._retry_pending())
-
-    def _retry_pending(self) -> bool:
-        return lying_side(self.robot.imu()) is not None and self.attempts < self.max_attempts
+        """True once the get-up has ended (standing, or given up after `attempts`)."""
+        return self.player is None or self.finished

@@ -6,12 +6,15 @@ A `KeyFrame` is a full posture (26,) [rad], a stiffness vector (26,) in [0, 1] a
 robot's *measured* joint angles (so a motion can begin from whatever pose the robot is in), clips the key postures to the
 joint ranges
 and interpolates each joint with a smooth step (zero velocity at every key posture); the
-stiffness is interpolated linearly. A key frame may carry a gate (`pitch_below`,
-`max_hold`): its posture is held until the IMU pitch is below the gate, at most `max_hold`
-seconds longer (closed-loop timing, as the teams' keyframe engines wait for the body angle). `cycle()` commands one control cycle and returns True
+stiffness is interpolated linearly. A key frame may carry a gate (`pitch_below` or
+`pitch_above`, with `max_hold`): its posture is held until |IMU pitch| is below `pitch_below`
+(or the signed pitch is above `pitch_above`), at most `max_hold` seconds longer (closed-loop timing, as the teams' keyframe engines wait for the body angle). `cycle()` commands one control cycle and returns True
 while the motion runs; the caller steps the robot (as for the walking engine). A key frame's
 `abort_tilt` ends the motion early (`aborted`) when the IMU tilt (`imu_tilt`) passes it while
 that frame plays: the closed-loop check that a phase has brought the body where it should be.
+A key frame's `balance` (P, D) adds sagittal feedback while it plays: both hip pitches get
+P * angleY + D * gyroY [rad] on top of the interpolated posture (the torso pitching forwards
+extends the hips, which rights it; as the stabilisation gains of the teams' keyframe engines).
 
 `pose(...)` builds a symmetric posture from left-side values in degrees (the right side is
 mirrored: roll and yaw joints change sign), which is how key postures are written here.
@@ -20,7 +23,7 @@ mirrored: roll and yaw joints change sign), which is how key postures are writte
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -68,9 +71,16 @@ class KeyFrame:
     # (the body has rocked far enough), at most `max_hold` seconds
     pitch_below: float | None = None
     max_hold: float = 0.0
+    # the other gate: hold until the IMU pitch angleY (signed, forwards > 0) is above `pitch_above` [rad]
+    pitch_above: float | None = None
     # closed loop: abort the motion when the IMU torso tilt exceeds `abort_tilt` [rad] while this
     # key frame plays (the body is falling; the caller takes over, e.g. with a safe fall)
     abort_tilt: float | None = None
+    # sagittal feedback (P [rad/rad], D [rad s/rad]) on both hip pitches from the IMU pitch
+    balance: tuple[float, float] | None = None
+
+
+_HIP_PITCH = (JOINT_INDEX["LHipPitch"], JOINT_INDEX["RHipPitch"])
 
 
 def imu_tilt(imu) -> float:
@@ -95,8 +105,8 @@ class KeyframePlayer:
         self.robot = robot
         lo, hi = load_description().limits()
         # key postures are written in round degrees: keep them inside this body's joint ranges
-        self.frames = [KeyFrame(f.duration, np.clip(f.angles, lo, hi), f.stiffness, f.name, f.pitch_below, f.max_hold,
-                                f.abort_tilt) for f in frames]
+        self.frames = [replace(f, angles=np.clip(f.angles, lo, hi)) for f in frames]
+        self._lo, self._hi = lo, hi
         self.dt = float(robot.dt)
         q0 = np.asarray(robot.joint_angles(), dtype=float).copy() if start is None else np.asarray(start, float)
         self._from = q0
@@ -117,6 +127,11 @@ class KeyframePlayer:
         w = u * u * (3.0 - 2.0 * u)
         return self._from + w * (f.angles - self._from), self._s_from + u * (f.stiffness - self._s_from)
 
+    def _gated(self, f: KeyFrame) -> bool:
+        pitch = float(self.robot.imu().angle_y)
+        return (f.pitch_below is not None and abs(pitch) > f.pitch_below) or \
+            (f.pitch_above is not None and pitch < f.pitch_above)
+
     def cycle(self) -> bool:
         """Command one control cycle; False once the last key posture has been reached."""
         if self.done:
@@ -128,13 +143,18 @@ class KeyframePlayer:
         self.elapsed += self.dt
         q, s = self.target()
         f = self.frames[self.index]
+        if f.balance is not None:
+            imu = self.robot.imu()
+            dq = f.balance[0] * float(imu.angle_y) + f.balance[1] * float(imu.gyro[1])
+            q = q.copy()
+            for i in _HIP_PITCH:
+                q[i] = min(self._hi[i], max(self._lo[i], q[i] + dq))
         self.robot.command(q, s)
         if f.abort_tilt is not None and imu_tilt(self.robot.imu()) > f.abort_tilt:
             self.aborted = self.done = True
             return False
         if self.t >= f.duration - 1e-9:
-            if f.pitch_below is not None and self.t < f.duration + f.max_hold - 1e-9 \
-                    and abs(float(self.robot.imu().angle_y)) > f.pitch_below:
+            if self.t < f.duration + f.max_hold - 1e-9 and self._gated(f):
                 return True  # gated: hold the key posture a little longer
             self._from, self._s_from = f.angles, f.stiffness
             self.index += 1

@@ -174,7 +174,7 @@ def run_trial(side: str, seed: int, realism: Realism | None = None, on_cycle=Non
     ok = up_at is not None and held >= hold_n
     return GetupTrial(seed, ok, round(up_at, 3) if ok else None, round(math.degrees(yaw), 1),
                       round(math.degrees(robot.torso_tilt()), 2), round(float(robot.true_pose_torso_to_world()[2, 3]), 4),
-                      getup.side)
+                      getup.first_side)
 
 
 def run_getup(side: str, trials: int, seed: int = 1, realism: Realism | None = None, progress=None) -> GetupResult:

@@ -1,0 +1,99 @@
+"""The back get-up and the closed-loop additions of the key frame player, against MuJoCo physics:
+the hip balance feedback rights a forward-leaning torso by the factor 1 / (1 + P) that the
+feedback law predicts for legs held still; the pitch gate holds a key posture until the body
+has tipped; the back motion really sits the robot up on its arms (the true torso upright, the
+hands on the floor) and tips it onto its front; the whole back get-up stands up on a tuning seed."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from naokit.motion.getup import GetUp, getup_frames
+from naokit.motion.keyframes import KeyFrame, KeyframePlayer, pose, stiffness
+from naokit.sim import Faults, SimRobot
+from naokit.sim.getup import lay_down, run_trial
+from naokit.sim.realism import Realism
+
+LEAN = pose((0, 0), (90, 10, -90, -10, 0, 0), (0, 0, -70, 100, -45, 0))  # a squat, torso leaning forwards
+
+
+def _true_pitch_deg(r) -> float:
+    t = r.true_pose_torso_to_world()
+    return math.degrees(math.atan2(t[0, 2], t[2, 2]))  # robot placed heading along world x
+
+
+def _lean(balance):
+    r = SimRobot(faults=Faults.none(), seed=3, realism=Realism("ideal"))
+    s = stiffness(1.0, 1.0)
+    p = KeyframePlayer(r, [KeyFrame(1.0, LEAN, s, "lean", balance=balance), KeyFrame(1.0, LEAN, s, "hold", balance=balance)])
+    while p.cycle():
+        r.step()
+    return _true_pitch_deg(r)
+
+
+def test_balance_feedback_rights_the_torso_as_the_feedback_law_predicts():
+    free = _lean(None)
+    assert free > 10.0  # the posture leans the torso forwards (MuJoCo's true pose)
+    for gain in (0.5, 1.0):
+        # hips extended by P * pitch with the legs still: pitch = free / (1 + P)
+        assert _lean((gain, 0.0)) == pytest.approx(free / (1.0 + gain), abs=1.5)
+
+
+def test_pitch_above_gate_holds_until_the_body_has_tipped():
+    stand = pose((0, 0), (90, 10, -90, -10, 0, 0), (0, 0, -25, 50, -25, 0))
+    frames = [KeyFrame(0.2, stand, stiffness(1.0, 1.0), "gated", pitch_above=math.radians(30.0), max_hold=0.5)]
+    for lying, expect in ((False, 0.7), (True, 0.2)):
+        r = SimRobot(faults=Faults.none(), seed=4, realism=Realism("ideal"))
+        if lying:  # lying on the front: the IMU pitch is far above the gate
+            lay_down(r, "front", np.random.default_rng(4))
+            r.step(100)
+        p = KeyframePlayer(r, frames)
+        while p.cycle():
+            r.step()
+        assert p.elapsed == pytest.approx(expect, abs=0.015)
+
+
+def _wrist_on_floor(r) -> bool:
+    m, d = r.model, r.data
+    wrists = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in ("l_wrist", "r_wrist", "LForeArm", "RForeArm")}
+    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+    return any({d.contact[i].geom1, d.contact[i].geom2} & wrists and floor in (d.contact[i].geom1, d.contact[i].geom2)
+               for i in range(d.ncon))
+
+
+def test_back_motion_sits_up_on_the_arms_and_tips_onto_the_front():
+    r = SimRobot(faults=Faults.from_seed(3), seed=3, realism=Realism("realistic"), ball=(3.0, 2.5))
+    lay_down(r, "back", np.random.default_rng([3, 17]))
+    r.step(100)
+    assert math.degrees(r.torso_tilt()) > 70.0
+    frames = getup_frames("back")
+    names = [f.name for f in frames]
+    p = KeyframePlayer(r, frames)
+    sat = tipped = None
+    while p.cycle():
+        r.step()
+        if p.current == "frog legs" and sat is None:  # the sit key frame has just been reached
+            sat = (math.degrees(r.torso_tilt()), float(r.true_pose_torso_to_world()[2, 3]), _wrist_on_floor(r))
+        if p.current == "lie flat" and tipped is None:
+            tipped = -float(r.true_pose_torso_to_world()[2, 0])  # chest facing the floor: 1
+    assert names.index("sit") < names.index("frog legs") < names.index("tip forwards")
+    tilt, height, hands = sat
+    assert tilt < 30.0 and height > 0.09 and hands  # sitting upright, the hands on the floor behind
+    assert tipped > 0.8
+    r.step(50)
+    assert -float(r.true_pose_torso_to_world()[2, 0]) > 0.9  # lying on its front, for the front get-up
+
+
+@pytest.mark.slow
+def test_back_getup_rolls_over_and_stands_without_spending_an_attempt():
+    seen = {"rolls": 0, "attempts": 0}
+
+    def watch(robot, getup: GetUp):
+        seen["rolls"] = max(seen["rolls"], getup.rolls)
+        seen["attempts"] = max(seen["attempts"], getup.attempts)
+
+    t = run_trial("back", 3, Realism("realistic"), on_cycle=watch)  # a tuning seed
+    assert t.success and t.detected == "back"
+    assert seen == {"rolls": 1, "attempts": 1}
