@@ -28,13 +28,16 @@ import math
 import sys
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 FIRST_SEED = 201
 HARD_DEG = 4.0
+TUNING_SEEDS = (3, 5, 7)
+# the sweep's pitch rows were explored on dense head grids of these robots (the rows, not the
+# robots' errors, were looked at); they stay in the headline and are also left out in "untouched"
+EXPLORED_SEEDS = (201, 203)
 
 
 def _errors(est: dict, truth: dict, names) -> tuple[float, float]:
@@ -42,12 +45,12 @@ def _errors(est: dict, truth: dict, names) -> tuple[float, float]:
     return float(np.sqrt(np.mean(e**2))), float(np.max(np.abs(e)))
 
 
-def _lines(ss, truth: dict, lt: dict, ps: str) -> dict:
+def _lines(ss, truth: dict, lt: dict, ps: str, observations) -> dict:
     from naokit.vision.matrix.lines import calibrate_lines, equivalent_line_truth
 
     t0 = time.process_time()
     try:
-        r = calibrate_lines(ss, ps)
+        r = calibrate_lines(ss, ps, observations=observations)
     except Exception as exc:  # a refused calibration is a result of the benchmark
         return {"error": str(exc)}
     eq = equivalent_line_truth(truth, r.names, lt["torso_attitude"], lt["imu_tilt_error"])
@@ -62,8 +65,7 @@ def _lines(ss, truth: dict, lt: dict, ps: str) -> dict:
             "errors_deg": {n: round(math.degrees(r.offsets[n] - eq[n]), 4) for n in r.names}}
 
 
-def one_robot(job: tuple) -> dict:
-    seed, folder, chessboard, sweeps, realism = job
+def one_robot(seed: int, folder: str, chessboard: bool, sweeps: list[str], realism: str) -> dict:
     from naokit.sim.realism import parse, use
     from naokit.vision.adapters.sim_shots import (
         LineShootConfig,
@@ -72,13 +74,16 @@ def one_robot(job: tuple) -> dict:
         true_offsets,
     )
     from naokit.vision.matrix import camera_matrix as cm
-    from naokit.vision.matrix.lines import line_truth
+    from naokit.vision.matrix.lines import build_line_observations, line_truth
+
+    cpu0 = time.process_time()
 
     folder = Path(folder)
     faults = draw_real_faults(np.random.default_rng([seed, 31]))
     truth = true_offsets(faults)
     row: dict = {"seed": seed, "true_offsets_deg": {k: round(math.degrees(v), 3) for k, v in truth.items()},
-                 "hard": bool(max(abs(math.degrees(v)) for k, v in truth.items() if k.startswith("Camera")) > HARD_DEG)}
+                 "hard": bool(max(abs(math.degrees(v)) for k, v in truth.items() if k.startswith("Camera")) > HARD_DEG),
+                 "explored": seed in EXPLORED_SEEDS}
     for k, sweep in enumerate(sweeps):
         t0 = time.process_time()
         with use(parse(realism)):
@@ -87,8 +92,11 @@ def one_robot(job: tuple) -> dict:
         res = {"robot_seconds": ss.robot_seconds, "render_cpu_s": time.process_time() - t0, "images": len(ss.shots),
                "imu_tilt_error_deg": [round(math.degrees(v), 4) for v in lt["imu_tilt_error"]],
                "torso_attitude_deg": [round(math.degrees(v), 4) for v in lt["torso_attitude"]]}
+        t1 = time.process_time()
+        obs, _ = build_line_observations(ss)  # detected once, fitted with each parameter set
+        res["detect_cpu_s"] = time.process_time() - t1
         for ps in (("hulks9", "bhuman6") if k == 0 else ("hulks9",)):
-            res[f"lines_{ps}"] = _lines(ss, truth, lt, ps)
+            res[f"lines_{ps}"] = _lines(ss, truth, lt, ps, obs)
         row[sweep] = res
     if chessboard:
         from naokit.vision.adapters.board_render import shoot_sim
@@ -110,6 +118,7 @@ def one_robot(job: tuple) -> dict:
                                  "near_px_after": after5.near, "far_px_after": after5.far}
         except Exception as exc:
             row["chessboard_lsq"] = row["report5_ea"] = {"error": str(exc)}
+    row["cpu_s"] = time.process_time() - cpu0
     return row
 
 
@@ -136,6 +145,7 @@ def _summary(title: str, rows: list[dict], key: tuple[str, ...], seconds_key: tu
 
 def main(argv: list[str] | None = None) -> int:
     from naokit.errors import InputError
+    from naokit.executor import Job, ResultStore, make_executor, run_jobs
     from naokit.vision.adapters.sim_shots import SWEEPS
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -147,6 +157,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                    help="the simulated robots' realism (default: realistic, the day's default)")
     p.add_argument("--workers", type=int, default=1, help="processes, at most 2 (default: 1)")
+    p.add_argument("--store", default=None, metavar="DIR",
+                   help="keep each robot's result in DIR; a rerun with the same DIR skips finished robots")
     p.add_argument("--no-chessboard", action="store_true")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
@@ -162,15 +174,16 @@ def main(argv: list[str] | None = None) -> int:
     seeds = list(range(a.first_seed, a.first_seed + a.robots))
     t0, c0 = time.perf_counter(), time.process_time()
     with tempfile.TemporaryDirectory() as tmp:
-        jobs = [(s, tmp, not a.no_chessboard, sweeps, a.realism) for s in seeds]
-        if a.workers == 1:
-            rows = []
-            for j in jobs:
-                rows.append(one_robot(j))
-                print(f"robot {j[0]} done ({time.perf_counter() - t0:.0f} s)", file=sys.stderr)
-        else:
-            with ProcessPoolExecutor(a.workers) as ex:
-                rows = list(ex.map(one_robot, jobs))
+        store = ResultStore(Path(a.store) / f"{a.realism}-{'-'.join(sweeps)}-{'no' if a.no_chessboard else ''}cb") \
+            if a.store else None
+        sweep = run_jobs([Job(f"seed={s}", one_robot, (s, tmp, not a.no_chessboard, sweeps, a.realism), seed=s)
+                          for s in seeds], make_executor(workers=a.workers), store=store, progress=True)
+    if sweep.failures:
+        f = sweep.failures[0]
+        print(json.dumps({"error": f"robot {f['seed']}: {f['error']}"}) if a.json else f"error: robot {f['seed']}: {f['error']}",
+              file=sys.stdout if a.json else sys.stderr)
+        return 1
+    rows = sweep.results
     main_s = sweeps[0]
     methods = [((main_s, "lines_hulks9"), f"field lines, hulks9 (default), {main_s} sweep, MuJoCo shots"),
                ((main_s, "lines_bhuman6"), f"field lines, bhuman6, {main_s} sweep, MuJoCo shots")]
@@ -181,9 +194,12 @@ def main(argv: list[str] | None = None) -> int:
     cols = ["method", "robots", "median RMS error [deg]", "max RMS error [deg]", "worst offset error [deg]",
             "robots with every offset <= 0.1 deg", "median px after", "robot seconds"]
     tables = []
+    untouched = [r for r in rows if r["seed"] not in EXPLORED_SEEDS]
     for name, sel, label in (("methods", rows, "all robots"),
                              ("easy", [r for r in rows if not r["hard"]], f"easy robots (every camera offset <= {HARD_DEG:g} deg)"),
-                             ("hard", [r for r in rows if r["hard"]], f"hard robots (a camera offset > {HARD_DEG:g} deg)")):
+                             ("hard", [r for r in rows if r["hard"]], f"hard robots (a camera offset > {HARD_DEG:g} deg)"),
+                             ("untouched", untouched, "robots no setting was looked at (without the sweep-exploration "
+                              f"robots {', '.join(map(str, EXPLORED_SEEDS))})")):
         trs = [t for t in (_summary(title, sel, key, (key[0], "robot_seconds") if key[0] in sweeps else None)
                            for key, title in methods) if t is not None]
         tables.append({"name": name, "title": f"camera-matrix offset errors, {label}: robots {seeds[0]}-{seeds[-1]} "
@@ -212,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
                    "PoseX/Y/Z in m)",
                    "columns": ["parameter"] + [f"{sw}: {c}" for sw in sweeps for c in ("std [deg]", "|corr|", "partner")],
                    "rows": obs_rows})
-    per = [[r["seed"], "hard" if r["hard"] else "easy"]
+    per = [[r["seed"], ("hard" if r["hard"] else "easy") + (", sweep explored" if r["seed"] in EXPLORED_SEEDS else "")]
            + [round(_get(r, (sw, "lines_hulks9", "worst_deg")) or float("nan"), 3) for sw in sweeps]
            + [max(_get(r, (main_s, "lines_hulks9", "errors_deg")) or {"-": 0}, key=lambda n, r=r: abs(
                r[main_s]["lines_hulks9"].get("errors_deg", {}).get(n, 0)))] for r in rows]
@@ -221,7 +237,9 @@ def main(argv: list[str] | None = None) -> int:
                    "rows": per})
     result = {"command": "naokit bench camera_lines_bench --args=\"" + " ".join(argv if argv is not None else sys.argv[1:])
                          .replace(" --json", "").replace("--json", "").strip() + "\"",
-              "seeds": seeds, "tuning_seeds": [3, 5, 7], "realism": a.realism, "sweeps": sweeps,
+              "seeds": seeds, "tuning_seeds": list(TUNING_SEEDS), "explored_seeds": list(EXPLORED_SEEDS),
+              "realism": a.realism, "sweeps": sweeps, "executor": sweep.to_json().get("executor"),
+              "cpu_seconds_robots": round(sum(r.get("cpu_s", 0.0) for r in rows), 1),
               "scene_set": "simulated NAOs with real-robot-like camera offsets, hsl2026-small, "
                            "standard pose 1.5 m out from the goal-area corner",
               "wall_seconds": time.perf_counter() - t0, "cpu_seconds_main": time.process_time() - c0,

@@ -91,6 +91,7 @@ POSE = ("PoseX", "PoseY", "PoseYaw", "PoseZ", "PoseYawRate")
 MAX_HEIGHT_M = 0.02
 MIN_DRIFT_SPAN_S = 5.0  # the yaw drift is fitted when the capture times span at least this
 MAX_RMS_PX = 4.0  # after the fit; more = the lines do not match the field at the stated pose
+CULL_PX = 100.0  # lines whose image stays farther than this from the image are left out of the residual
 
 
 def parameter_set(name_or_list: str | Sequence[str]) -> tuple[str, ...]:
@@ -219,31 +220,47 @@ class LineProblem:
         T = pose_camera_to_robot(self.observations[k].shot, offsets)
         return OPTICAL_FROM_CAMERA @ T[:3, :3].T, T[:3, 3] + np.array([0.0, 0.0, self.pose_correction[3]])
 
-    def projected_segments(self, k: int, offsets: Mapping[str, float], near: float = 0.05, edges: bool = False):
+    def projected_segments(self, k: int, offsets: Mapping[str, float], near: float = 0.05, edges: bool = False,
+                           cull_px: float | None = None):
         """The model's line centres in image k: (a, b) pixel endpoints of their visible parts;
-        with `edges`, also the images (a, b) of the two edges' lines (w/2 either side)."""
+        with `edges`, also the images (a, b) of the two edges' lines (w/2 either side), and with
+        `cull_px` only the lines whose image comes within that many pixels of the image."""
         o = self.observations[k]
         R, c = self._camera(k, offsets)
         F = self.field_to_robot[k]
-        A = (self.seg_a @ F[:3, :3].T + F[:3, 3] - c) @ R.T
-        B = (self.seg_b @ F[:3, :3].T + F[:3, 3] - c) @ R.T
+        M = R @ F[:3, :3]  # optical <- field
+        m = (F[:3, 3] - c) @ R.T
+        A = self.seg_a @ M.T + m
+        B = self.seg_b @ M.T + m
         za, zb = A[:, 2], B[:, 2]
         keep = (za > near) | (zb > near)
         A, B, za, zb = A[keep], B[keep], za[keep], zb[keep]
-        t = np.clip((near - za) / np.where(np.abs(zb - za) < 1e-12, 1e-12, zb - za), 0.0, 1.0)
+        dz = zb - za
+        t = np.clip((near - za) / np.where(np.abs(dz) < 1e-12, 1e-12, dz), 0.0, 1.0)
         A = np.where((za < near)[:, None], A + t[:, None] * (B - A), A)
-        B = np.where((zb < near)[:, None], A + ((near - A[:, 2]) / np.where(np.abs(B[:, 2] - A[:, 2]) < 1e-12, 1e-12,
-                                                                               B[:, 2] - A[:, 2]))[:, None] * (B - A), B)
+        dz = B[:, 2] - A[:, 2]
+        B = np.where((zb < near)[:, None], A + ((near - A[:, 2]) / np.where(np.abs(dz) < 1e-12, 1e-12, dz))[:, None]
+                     * (B - A), B)
         K = o.intrinsics
 
         def proj(P: np.ndarray) -> np.ndarray:
             z = np.maximum(P[:, 2], 1e-6)
             return np.column_stack([K.fx * P[:, 0] / z + K.cx, K.fy * P[:, 1] / z + K.cy])
 
+        n = len(A)
+        uv = proj(np.concatenate([A, B]))
+        pa, pb = uv[:n], uv[n:]
         if not edges:
-            return proj(A), proj(B)
-        N = (self.seg_n[keep] @ F[:3, :3].T) @ R.T
-        return proj(A), proj(B), (proj(A + N), proj(B + N)), (proj(A - N), proj(B - N))
+            return pa, pb
+        N = self.seg_n[keep] @ M.T
+        if cull_px is not None:  # only lines whose image comes within cull_px of the image
+            m_lo, m_hi = cull_px + 1.0, cull_px + 1.0  # + the edges' offset from the centre line
+            near_image = ~(((pa[:, 0] < -m_lo) & (pb[:, 0] < -m_lo)) | ((pa[:, 0] > K.width - 1 + m_hi) & (pb[:, 0] > K.width - 1 + m_hi))
+                           | ((pa[:, 1] < -m_lo) & (pb[:, 1] < -m_lo)) | ((pa[:, 1] > K.height - 1 + m_hi) & (pb[:, 1] > K.height - 1 + m_hi)))
+            A, B, N, pa, pb = A[near_image], B[near_image], N[near_image], pa[near_image], pb[near_image]
+            n = len(A)
+        e = proj(np.concatenate([A + N, B + N, A - N, B - N]))
+        return pa, pb, (e[:n], e[n:2 * n]), (e[2 * n:3 * n], e[3 * n:])
 
     def distances(self, k: int, offsets: Mapping[str, float], pixels: np.ndarray | None = None,
                   vertical: np.ndarray | None = None) -> np.ndarray:
@@ -254,36 +271,50 @@ class LineProblem:
         scan direction of each point (column / row) the middle is taken along the scan line,
         as the detector measures it, and scaled to a perpendicular distance; without, it is the
         mean of the perpendicular distances to the two edges. The minimum over the lines keeps
-        the residual continuous when the nearest line changes."""
+        the residual continuous when the nearest line changes. (Dot products of every point
+        with every line as matrix products: the residuals are most of the solver's time.)"""
         o = self.observations[k]
         if pixels is None:
             px = o.pixels[self.masks[k]]
             vertical = None if o.vertical is None else o.vertical[self.masks[k]]
         else:
             px = pixels
-        pa, pb, (e1a, e1b), (e2a, e2b) = self.projected_segments(k, offsets, edges=True)
+        # a line far outside the image is never the nearest one of a point that matters (>= CULL_PX away)
+        pa, pb, (e1a, e1b), (e2a, e2b) = self.projected_segments(k, offsets, edges=True,
+                                                                 cull_px=CULL_PX)
         if len(pa) == 0:
             return np.full(len(px), 1e3)
         ab = pb - pa
         L2 = np.maximum(np.einsum("sk,sk->s", ab, ab), 1e-12)
-        t = (np.einsum("nsk,sk->ns", px[:, None, :] - pa[None], ab)) / L2
+        t = (px @ ab.T - np.einsum("sk,sk->s", pa, ab)) / L2
         beyond = np.maximum(np.maximum(-t, t - 1.0), 0.0) * np.sqrt(L2)
 
-        def edge(ea: np.ndarray, eb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        def unit_normal(ea: np.ndarray, eb: np.ndarray) -> np.ndarray:
             d = eb - ea
-            n = np.column_stack([-d[:, 1], d[:, 0]]) / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
-            return np.einsum("nsk,sk->ns", px[:, None, :] - ea[None], n), n
+            return np.column_stack([-d[:, 1], d[:, 0]]) / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
 
-        s1, n1 = edge(e1a, e1b)
-        s2, n2 = edge(e2a, e2b)
-        mid = 0.5 * (s1 + s2)
-        if vertical is not None:
-            c1 = np.where(vertical[:, None], n1[None, :, 1], n1[None, :, 0])
-            c2 = np.where(vertical[:, None], n2[None, :, 1], n2[None, :, 0])
-            ok = (np.abs(c1) > 0.2) & (np.abs(c2) > 0.2) & (c1 * c2 > 0)
-            c1, c2 = np.where(ok, c1, 1.0), np.where(ok, c2, 1.0)
-            mid = np.where(ok, 0.25 * (s1 / c1 + s2 / c2) * (c1 + c2), mid)
-        return np.hypot(mid, beyond).min(axis=1)
+        n1, n2 = unit_normal(e1a, e1b), unit_normal(e2a, e2b)
+        s1 = px @ n1.T - np.einsum("sk,sk->s", e1a, n1)  # signed distances to the edges' lines (N, S)
+        s2 = px @ n2.T - np.einsum("sk,sk->s", e2a, n2)
+        # the middle of the two edges: 0.5 (s1 + s2) across the line; along a point's scan line
+        # (column: the normals' v components, row: their u) 0.25 (s1 / c1 + s2 / c2) (c1 + c2)
+        if vertical is None:
+            mid = 0.5 * (s1 + s2)
+        else:
+            w1, w2 = [], []
+            for axis in (1, 0):  # vertical scans (columns), horizontal scans (rows)
+                c1, c2 = n1[:, axis], n2[:, axis]
+                ok = (np.abs(c1) > 0.2) & (np.abs(c2) > 0.2) & (c1 * c2 > 0)
+                c1, c2 = np.where(ok, c1, 1.0), np.where(ok, c2, 1.0)
+                w1.append(np.where(ok, 0.25 * (c1 + c2) / c1, 0.5))
+                w2.append(np.where(ok, 0.25 * (c1 + c2) / c2, 0.5))
+            nv = int(np.count_nonzero(vertical))
+            if vertical[:nv].all():  # the detector's order: column scans first - blocks, no gathers
+                mid = np.concatenate([s1[:nv] * w1[0] + s2[:nv] * w2[0], s1[nv:] * w1[1] + s2[nv:] * w2[1]])
+            else:
+                t1, t2 = np.where(vertical[:, None], w1[0], w1[1]), np.where(vertical[:, None], w2[0], w2[1])
+                mid = s1 * t1 + s2 * t2
+        return np.sqrt(mid * mid + beyond * beyond).min(axis=1)
 
     def residuals(self, x: np.ndarray) -> np.ndarray:
         self.evaluations += 1
