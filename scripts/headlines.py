@@ -94,10 +94,11 @@ def _day(col: str) -> Callable[[Results], str]:
 
 
 def _lines(r: Results) -> str:
-    row = "field lines, hulks9"
-    return (f"median {r.cell('camera_lines_bench', 'methods', row, 'median RMS error [deg]')} deg RMS, worst offset "
-            f"{r.cell('camera_lines_bench', 'methods', row, 'worst offset error [deg]')} deg; report's 5-parameter EA "
-            f"{r.cell('camera_lines_bench', 'methods', 'report', 'median RMS error [deg]')} deg")
+    b, row = "camera_lines_bench", "field lines, hulks9"
+    return (f"median {r.cell(b, 'methods', row, 'median RMS error [deg]')} deg RMS (max "
+            f"{r.cell(b, 'methods', row, 'max RMS error [deg]')}), worst offset "
+            f"{r.cell(b, 'methods', row, 'worst offset error [deg]')} deg, {r.cell(b, 'methods', row, 'robots')} robots; "
+            f"report's 5-parameter EA {r.cell(b, 'methods', 'report', 'median RMS error [deg]')} deg")
 
 
 def _chessboard(r: Results) -> str:
@@ -201,7 +202,8 @@ ROWS: list[Row] = [
      _day("camera settings: of optimum"), ">= 95 %"),
     ("Camera settings (3.1)", "f1 after 100 evaluations, held-out venues", "camera_lowbudget", _lowbudget,
      "report: (3+9)-EA best of its TestBench"),
-    ("Camera matrix (3.2), field lines", "offset error, held-out robots, MuJoCo-rendered shots", "camera_lines_bench",
+    ("Camera matrix (3.2), field lines", "offset error, held-out robots, MuJoCo-rendered shots, realistic sensors, "
+     "one pose, planned sweep", "camera_lines_bench",
      _lines, "<= 0.1 deg RMS, <= 0.25 deg worst"),
     ("Camera matrix (3.2), chessboard", "offset error on MuJoCo-rendered shots, robots of the line bench",
      "camera_chessboard", _chessboard, "report: chessboards + a 5-parameter EA; target: the honest floor, reported"),

@@ -407,9 +407,14 @@ def _calibrate_lines(args, ss) -> int:
              f"RMS {res.rms_px_before:.2f} px before -> {res.rms_px_after:.3f} px after "
              f"(near {_fmt(res.near_px_before)} -> {_fmt(res.near_px_after)}, far {_fmt(res.far_px_before)} -> "
              f"{_fmt(res.far_px_after)})"]
+    ob = res.observability
     for n in res.names:
         t = "" if truth is None else f"   true {math.degrees(truth[n]):+7.3f}"
-        lines.append(f"  {n:<18} {math.degrees(res.offsets[n]):+7.3f} deg   std {res.observability.std_deg[n]:.3f}{t}")
+        partner, corr = ob.correlated_with[n]
+        lines.append(f"  {n:<18} {math.degrees(res.offsets[n]):+7.3f} deg   std {ob.std_deg[n]:.3f}   "
+                     f"corr {corr:+.2f} with {partner}{t}")
+    lines.append(f"observability: std at the measured point noise ({ob.noise_px:.2f} px; a lower bound), "
+                 f"condition {ob.condition:.1f} (unit-norm columns)")
     lines.append(f"calibration -> {cal_path}, report -> {out / 'report.json'}")
     print("\n".join(lines))
     return 0

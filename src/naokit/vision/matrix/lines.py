@@ -73,7 +73,10 @@ PARAM_SETS: dict[str, tuple[str, ...]] = {
 }
 DEFAULT_PARAM_SET = "hulks9"
 BOUND_DEG = 16.0
-MAX_STD_DEG = 0.5  # a parameter with a larger standard deviation is not determined
+# a parameter whose standard deviation - a lower bound (independent points) - exceeds the
+# worst-offset target (0.25 deg) is not determined: with the planned sweep's wide pitch range
+# HeadPan, a second robot yaw, comes out at 0.43 deg on robot 7 (a tuning seed) and 0.5 let it pass
+MAX_STD_DEG = 0.25
 MIN_POINTS_PER_CAMERA = 150
 MIN_SHOTS_PER_CAMERA = 3
 NEAR_M = 1.0
