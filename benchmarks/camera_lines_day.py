@@ -4,6 +4,7 @@ camera settings and field-line shots as the whole day, which `benchmarks/day_ben
 camera-matrix stage's errors against the day's target: every camera offset <= 0.1 deg.
 
     naokit bench camera_lines_day --args="--seeds 1 2 3"
+    naokit bench camera_lines_day --args="--seeds 1 2 3 21 22 23 --jobs 2"   # + the day bench's robots
 
 Robot seeds 1-3 are the day's (held out: the sweep and the solver were chosen on robots 3, 5, 7 of
 `camera_lines_bench`, a different robot family). Errors are against the truth in the fitted
@@ -31,18 +32,26 @@ def _options(ap) -> None:
     ap.add_argument("--seeds", type=cc.seed, nargs="+", default=[1, 2, 3], help="robot seeds (default: 1 2 3)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="the simulated robot's realism (default: realistic, the day's default)")
+    ap.add_argument("--jobs", type=cc.positive_int(2), default=1, help="robots at a time (processes, at most 2)")
+
+
+def _day(seed: int, realism: str, progress) -> tuple:
+    progress(f"camera stages of robot seed {seed} ...")
+    with tempfile.TemporaryDirectory(prefix="naokit-cam-") as tmp:
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "naokit", "day", "--robot", "sim", "--robot-seed", str(seed),
+                               "--realism", realism, "--out", str(Path(tmp) / "day"), "--only",
+                               "camera-settings", "camera-matrix", "--json"], capture_output=True, text=True)
+        return proc, time.perf_counter() - t0
 
 
 def run(args, progress) -> dict:
+    from concurrent.futures import ThreadPoolExecutor
+
     rows, stages = [], []
-    for seed in args.seeds:
-        progress(f"camera stages of robot seed {seed} ...")
-        with tempfile.TemporaryDirectory(prefix="naokit-cam-") as tmp:
-            t0 = time.perf_counter()
-            proc = subprocess.run([sys.executable, "-m", "naokit", "day", "--robot", "sim", "--robot-seed", str(seed),
-                                   "--realism", args.realism, "--out", str(Path(tmp) / "day"), "--only",
-                                   "camera-settings", "camera-matrix", "--json"], capture_output=True, text=True)
-            wall = time.perf_counter() - t0
+    with ThreadPoolExecutor(args.jobs) as pool:  # each robot's day is its own process
+        days = list(pool.map(lambda s: _day(s, args.realism, progress), args.seeds))
+    for seed, (proc, wall) in zip(args.seeds, days, strict=True):
         try:
             day = json.loads(proc.stdout)
         except json.JSONDecodeError:
