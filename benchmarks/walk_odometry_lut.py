@@ -1,23 +1,50 @@
-"""The report's odometry correction table (4.1) on simulated robots: per robot (factory encoder
-offsets of robot seed S) survey walks build the table (`naokit walk odometry --out`), then
-held-out walks of the same robot (run seeds + 10000) measure the mean |heading error| of the
-odometry after 1 m without the table, with it, and with the cause corrected instead (the
-robot's true joint offsets as its calibration: the best any leg calibration can do). Same as
-`naokit walk odometry ... --out lut.json` then `... --apply-lut lut.json`, per robot.
+"""The report's odometry correction table (4.1) on simulated robots, and why it does or does not
+halve the heading error: per robot (factory encoder offsets of robot seed S) survey walks
+(run seed S) build the table (`naokit walk odometry --out`, default fit `auto`), held-out walks
+of the same robot (run seed S + 10000) measure the mean |heading error| of the odometry after
+1 m without the table, with it, and with the cause corrected instead (the robot's true joint
+offsets as its calibration: the best any leg calibration can do). Same as `naokit walk
+odometry ... --out lut.json` then `... --apply-lut lut.json`, per robot.
 
-Run: nice .venv/bin/python benchmarks/walk_odometry_lut.py [--robots 1,2,3] [--runs 3]
-     [--speeds 100,200,300] [--workers N] [--json]
+Besides the headline it splits the held-out error into its systematic part (the signed mean
+per speed, with its standard error) and the run-to-run scatter (std, and the scatter floor: what
+a table that knew the held-out walks' own mean would leave), predicts from the survey alone
+the best ratio any per-speed table can reach (`best_ratio`; above 0.5 = a hard case: the
+systematic error is small against the scatter, halving is out of reach), compares the fits
+(speed = the report's per-speed table, linear, constant, auto) and survey sizes (the first 3,
+6, ... survey walks), and correlates the corrected error with what the table does not index
+(achieved speed, duration, true heading change).
+
+`--cache FILE` keeps each finished robot's walks (JSON lines) and reuses them when the same
+command runs again, so an interrupted run resumes.
+
+Run: nice .venv/bin/python benchmarks/walk_odometry_lut.py [--robots 1,2,3,4,5] [--runs 12]
+     [--survey-runs 12] [--oracle-runs 6] [--speeds 100,200,300] [--workers N] [--json]
 """
 
 from __future__ import annotations
 
+import json
+import statistics
+from pathlib import Path
+
 from naokit import cli_common as cc
 from naokit.benchmark import run_script
+from naokit.errors import InputError
 from naokit.executor import add_executor_options
 from naokit.sim.realism import add_arguments, context_from_args, from_args
 from naokit.walk.bench import run_on_executor
-from naokit.walk.evaluation import HELDOUT_RUN_SEED, odometry_lut_heldout, odometry_lut_survey
-from naokit.walk.odometry_lut import build_lut
+from naokit.walk.odometry_experiment import (
+    HELDOUT_RUN_SEED,
+    correlations,
+    heldout_walks,
+    judge,
+    pairs,
+    survey_walks,
+)
+from naokit.walk.odometry_lut import build_lut, evaluate
+
+HARD_RATIO = 0.5  # best_ratio above this: not even a perfect per-speed table can halve the error
 
 
 def _ints(text: str) -> list[int]:
@@ -31,51 +58,169 @@ def _ints(text: str) -> list[int]:
 
 
 def options(ap) -> None:
-    ap.add_argument("--robots", type=_ints, default=[1, 2, 3], help="robot seeds (factory offsets), comma-separated")
-    ap.add_argument("--runs", type=cc.positive_int(1000), default=3, help="survey and held-out walks per speed")
+    ap.add_argument("--robots", type=_ints, default=[1, 2, 3, 4, 5], help="robot seeds (factory offsets), comma-separated")
+    ap.add_argument("--runs", type=cc.positive_int(1000), default=12, help="held-out walks per speed")
+    ap.add_argument("--survey-runs", type=cc.positive_int(1000), default=12, help="survey walks per speed")
+    ap.add_argument("--oracle-runs", type=cc.positive_int(1000), default=6,
+                    help="held-out walks per speed with the true offsets as calibration (the first of --runs)")
     ap.add_argument("--speeds", type=_ints, default=[100, 200, 300], help="walking speeds [mm/s], comma-separated")
     ap.add_argument("--distance", type=cc.positive_float("mm", 10000), default=1000.0, help="walk length [mm]")
+    ap.add_argument("--cache", type=cc.output_file_with_suffix(".jsonl"), default=None,
+                    help="keep finished robots' walks here and reuse them (resume)")
     add_executor_options(ap)
     add_arguments(ap, default="realistic")
 
 
-def bench(a, executor) -> dict:
-    rows, per_robot = [], []
+def _key(a, robot: int) -> dict:
+    return {"robot": robot, "speeds": a.speeds, "runs": a.runs, "survey_runs": a.survey_runs,
+            "oracle_runs": a.oracle_runs, "distance": a.distance, "realism": from_args(a).to_json()}
+
+
+def _cached(a) -> dict[int, dict]:
+    if not a.cache or not Path(a.cache).exists():
+        return {}
+    out = {}
+    for line in Path(a.cache).read_text().splitlines():
+        try:
+            e = json.loads(line)
+        except json.JSONDecodeError:
+            continue  # a line cut by an interrupted write
+        if isinstance(e, dict) and e.get("key") == _key(a, e.get("key", {}).get("robot")):
+            out[e["key"]["robot"]] = {float(k): v for k, v in e["survey"].items()}, \
+                {lab: {float(k): v for k, v in d.items()} for lab, d in e["held"].items()}
+    return out
+
+
+def _r(x, n=2):
+    return round(x, n) if x is not None else None
+
+
+def _survey_subset(survey: dict, k: int) -> dict:
+    return {v: pairs(rs[:k]) for v, rs in survey.items()}
+
+
+def robot_result(a, robot: int, survey: dict, held: dict) -> dict:
+    sp = {v: pairs(rs) for v, rs in survey.items()}
+    lut = build_lut(sp, robot=f"simulated NAO, seed {robot}", offsets="factory")
+    res = judge(lut, held, survey)
+    plain = {v: pairs(rs) for v, rs in held["plain"].items()}
+    variants = {}
+    for m in ("speed", "linear", "constant"):
+        try:
+            variants[m] = evaluate(build_lut(sp, model=m), plain)["heading_error_after_deg"]
+        except InputError:  # e.g. a linear fit through one speed
+            variants[m] = None
+    sizes = sorted({k for k in (3, 6, a.survey_runs) if k <= a.survey_runs})
+    by_size = {k: evaluate(build_lut(_survey_subset(survey, k)), plain)["heading_error_after_deg"] for k in sizes}
+    ach = {kind: {v: statistics.fmean([r["achieved_speed_mm_s"] for r in rs if not r["fell"]] or [0.0])
+                  for v, rs in d.items()} for kind, d in (("survey", survey), ("heldout", held["plain"]))}
+    return {"robot": robot, "lut": lut.to_json(), "heldout": res, "variants_after_deg": variants,
+            "survey_size_after_deg": by_size, "correlations": correlations(lut, held["plain"]),
+            "achieved_speed_mm_s": ach, "walks": {"survey": survey, "heldout": held}}
+
+
+def bench(a, executor, progress) -> dict:
+    cache = _cached(a)
+    per_robot = []
     for robot in a.robots:
-        survey, sfalls = odometry_lut_survey(a.speeds, a.runs, a.distance, "factory", robot, executor=executor)
-        lut = build_lut(survey, robot=f"simulated NAO, seed {robot}", offsets="factory")
-        res = odometry_lut_heldout(lut, a.speeds, a.runs, a.distance, "factory", robot, executor=executor)
-        b, f, o = res["heading_error_before_deg"], res["heading_error_after_deg"], res.get("heading_error_oracle_calibration_deg")
-        dev = [s["path_deviation_deg_per_mm"] for s in res["speeds"] if s["path_deviation_deg_per_mm"] is not None]
-        devo = [s.get("path_deviation_oracle_deg_per_mm") for s in res["speeds"] if s.get("path_deviation_oracle_deg_per_mm") is not None]
-        rows.append([robot, round(b, 2) if b is not None else None, round(f, 2) if f is not None else None,
-                     round(o, 2) if o is not None else None,
-                     round(f / b, 2) if b and f is not None else None,
-                     round(sum(dev) / len(dev), 5) if dev else None, round(sum(devo) / len(devo), 5) if devo else None,
-                     sfalls + res["falls"]])
-        per_robot.append({"robot": robot, "lut": lut.to_json(), "heldout": res, "survey_falls": sfalls})
+        if robot in cache:
+            survey, held = cache[robot]
+            progress(f"robot {robot}: walks from {a.cache}")
+        else:
+            progress(f"robot {robot}: {a.survey_runs} survey + {a.runs} held-out + {a.oracle_runs} calibrated walks per speed")
+            survey = survey_walks(a.speeds, a.survey_runs, a.distance, "factory", robot, executor=executor)
+            held = heldout_walks(a.speeds, a.runs, a.distance, "factory", robot, oracle_runs=a.oracle_runs, executor=executor)
+            if a.cache:
+                with open(a.cache, "a") as f:  # one line per robot; a cut line is skipped when read
+                    f.write(json.dumps({"key": _key(a, robot), "survey": survey, "held": held}) + "\n")
+        per_robot.append(robot_result(a, robot, survey, held))
+    return _report(a, per_robot)
+
+
+def _report(a, per_robot: list[dict]) -> dict:
+    heading, scatter, variants, terms = [], [], [], []
+    for p in per_robot:
+        h, robot = p["heldout"], p["robot"]
+        b, f, o, br = (h["heading_error_before_deg"], h["heading_error_after_deg"],
+                       h.get("heading_error_oracle_calibration_deg"), h.get("best_ratio_from_survey"))
+        dev = [s["path_deviation_deg_per_mm"] for s in h["speeds"] if s.get("path_deviation_deg_per_mm") is not None]
+        devo = [s["path_deviation_oracle_deg_per_mm"] for s in h["speeds"] if s.get("path_deviation_oracle_deg_per_mm") is not None]
+        p["hard"] = br is None or br > HARD_RATIO
+        heading.append([robot, _r(b), _r(f), _r(o), _r(f / b) if b and f is not None else None, _r(br),
+                        "hard" if p["hard"] else "easy", p["lut"]["model"],
+                        _r(statistics.fmean(dev), 5) if dev else None, _r(statistics.fmean(devo), 5) if devo else None,
+                        h["falls"]])
+        for s in h["speeds"]:
+            if s.get("runs"):
+                scatter.append([robot, s["speed_mm_s"], s["runs"], _r(s["mean_before_deg"]), _r(s["mean_after_deg"]),
+                                _r(s["se_mean_deg"]), _r(s["std_deg"]), _r(s["scatter_floor_deg"]),
+                                _r(s["heading_error_before_deg"]), _r(s["heading_error_after_deg"])])
+        v, z = p["variants_after_deg"], p["survey_size_after_deg"]
+        variants.append([robot, _r(b), _r(v["speed"]), _r(v["linear"]), _r(v["constant"]), _r(f)]
+                        + [_r(z[k]) for k in sorted(z)] + [_r(h["scatter_floor_deg"])])
+        c, ach = p["correlations"], p["achieved_speed_mm_s"]
+        terms.append([robot, _r(c["achieved_speed_mm_s"]), _r(c["duration_s"]), _r(c["true_heading_change_deg"]), c["walks"],
+                      " / ".join(f"{ach['survey'][s]:.0f}, {ach['heldout'][s]:.0f}" for s in sorted(ach["survey"]))])
+    summary = []
+    for name, group in (("all robots", per_robot), ("easy (best ratio <= 0.5)", [p for p in per_robot if not p["hard"]]),
+                        ("hard (best ratio > 0.5)", [p for p in per_robot if p["hard"]])):
+        if not group:
+            continue
+        bs = [p["heldout"]["heading_error_before_deg"] for p in group]
+        fs = [p["heldout"]["heading_error_after_deg"] for p in group]
+        os_ = [p["heldout"].get("heading_error_oracle_calibration_deg") for p in group]
+        ratios = [f / b for b, f in zip(bs, fs, strict=True) if b]
+        summary.append([name, ", ".join(str(p["robot"]) for p in group), _r(statistics.median(bs)),
+                        _r(statistics.median(fs)), _r(statistics.median(ratios)),
+                        _r(statistics.median([x for x in os_ if x is not None])) if any(x is not None for x in os_) else None,
+                        f"{sum(r <= 0.5 for r in ratios)}/{len(ratios)}"])
+    sizes = sorted(per_robot[0]["survey_size_after_deg"]) if per_robot else []
+    walks = f"{a.survey_runs} survey + {a.runs} held-out walks per speed and robot"
+    for p in per_robot:  # keys to strings for strict JSON
+        p["survey_size_after_deg"] = {str(k): v for k, v in p["survey_size_after_deg"].items()}
     return {
         "benchmark": "walk_odometry_lut",
-        "seeds": {"robots": a.robots, "survey runs": "robot seed", "held-out runs": f"robot seed + {HELDOUT_RUN_SEED}"},
+        "seeds": {"robots": a.robots, "survey runs": "robot seed", "held-out runs": f"robot seed + {HELDOUT_RUN_SEED}",
+                  "tuning": "none: the table has no tuned constant; the fits and the hard-case rule (best ratio > 0.5) "
+                            "are fixed by statistics, chosen after the earlier robot 1-2 run (6 walks)"},
         "scene_set": f"{a.distance / 1000:.0f} m straight walks from the penalty mark towards the centre at "
                      f"{', '.join(map(str, a.speeds))} mm/s, factory encoder offsets",
         "robots": per_robot, "realism": from_args(a).to_json(),
-        "tables": [{"name": "heading", "title": f"Odometry heading error after {a.distance / 1000:.0f} m on held-out walks "
-                                                f"({a.runs} per speed and robot): table vs correcting the cause",
-                    "columns": ["robot seed", "without table [deg]", "with table [deg]", "true offsets as calibration [deg]",
-                                "with / without", "path deviation [deg/mm]", "path deviation calibrated [deg/mm]", "falls"],
-                    "rows": rows}],
+        "tables": [
+            {"name": "heading", "title": f"Odometry heading error after {a.distance / 1000:.0f} m on held-out walks "
+                                         f"({walks}; {a.oracle_runs} calibrated): table vs correcting the cause",
+             "columns": ["robot seed", "without table [deg]", "with table [deg]", "true offsets as calibration [deg]",
+                         "with / without", "best ratio (survey)", "case", "fit", "path deviation [deg/mm]",
+                         "path deviation calibrated [deg/mm]", "falls"], "rows": heading},
+            {"name": "summary", "title": "Medians over the robots, hard cases apart (hard: even a perfect per-speed "
+                                         "table cannot halve the error, predicted from the survey alone)",
+             "columns": ["robots", "seeds", "without table [deg]", "with table [deg]", "with / without",
+                         "true offsets as calibration [deg]", "halved"], "rows": summary},
+            {"name": "scatter", "title": "Systematic part vs scatter of the held-out heading error per speed "
+                                         "(signed means; se = standard error of the mean)",
+             "columns": ["robot seed", "speed [mm/s]", "walks", "mean before [deg]", "mean after [deg]", "se [deg]",
+                         "std [deg]", "scatter floor [deg]", "|error| before [deg]", "|error| after [deg]"], "rows": scatter},
+            {"name": "variants", "title": "Held-out |heading error| [deg] by fit and by survey size (auto fit)",
+             "columns": ["robot seed", "without table", "speed (report)", "linear", "constant", "auto (default)"]
+                        + [f"auto, {k} survey walks" for k in sizes] + ["scatter floor"], "rows": variants},
+            {"name": "terms", "title": "What the table does not index: correlation of the corrected error with per-walk "
+                                       "quantities (within speeds), and the achieved speeds",
+             "columns": ["robot seed", "r achieved speed", "r duration", "r true heading change", "walks",
+                         "achieved speed survey, held-out [mm/s] per speed"], "rows": terms},
+        ],
     }
 
 
 def _main(a, progress) -> dict:
     with context_from_args(a):
-        return run_on_executor(a, a.runs * len(a.speeds), lambda ex: bench(a, ex))
+        return run_on_executor(a, a.runs * len(a.speeds), lambda ex: bench(a, ex, progress))
 
 
 def _text(res: dict) -> str:
-    t = res["tables"][0]
-    return "\n".join([t["title"], " | ".join(t["columns"])] + [" | ".join(str(v) for v in r) for r in t["rows"]])
+    out = []
+    for t in res["tables"]:
+        out += ["", t["title"], " | ".join(t["columns"])] + [" | ".join(str(v) for v in r) for r in t["rows"]]
+    return "\n".join(out[1:])
 
 
 if __name__ == "__main__":

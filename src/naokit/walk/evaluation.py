@@ -53,6 +53,7 @@ class WalkRun:
     odometry_heading_error_deg: float
     path_mm: list[list[float]] = field(default_factory=list, repr=False)
     odometry_distance_m: float = 0.0  # distance the odometry measured
+    true_heading_change_deg: float = 0.0  # ground truth, start to end
 
     def to_json(self) -> dict:
         d = asdict(self)
@@ -151,7 +152,7 @@ def walk_straight_once(robot, params: WalkParams, speed: float, distance: float,
                   [round(dev.end_mm[0], 1), round(dev.end_mm[1], 1)],
                   round(dev.length_mm, 2), dev.deviation_deg, dev.deviation_deg_per_mm,
                   bool(engine.fallen), dur, 1000.0 * true_d / dur if dur > 0 else 0.0,
-                  dist_err, head_err, pts_mm.round(1).tolist(), odo_d)
+                  dist_err, head_err, pts_mm.round(1).tolist(), odo_d, math.degrees(wrap(gt1[2] - gt0[2])))
     return run, req.clipped
 
 
@@ -257,77 +258,3 @@ def odometry_survey(speeds_mm_s=(50.0, 100.0, 150.0, 200.0), runs: int = 3, dist
         if progress:
             progress(v, rows[-1])
     return rows
-
-
-HELDOUT_RUN_SEED = 10_000  # held-out walks of the same robot use run seed seed + this
-
-
-def odometry_lut_survey(speeds_mm_s, runs: int, distance_mm: float, offsets: str, seed: int,
-                        params: WalkParams | None = None, calibration: str | None = None, run_seed: int | None = None,
-                        executor=None):
-    """Survey walks per speed (report 4.1 protocol) -> {speed: [(heading error [deg], odometry distance [m])]}
-    and the number of falls (a fall ends that walk; it is counted and left out)."""
-    survey: dict[float, list[tuple[float, float]]] = {}
-    falls = 0
-    for v in speeds_mm_s:
-        res = evaluate_straight_walk(v, distance_mm, runs, offsets, calibration, seed, params,
-                                     start_mm=(-3200.0, 0.0), heading=0.0, run_seed=run_seed, executor=executor)
-        falls += res.falls
-        survey[float(v)] = [(r.odometry_heading_error_deg, r.odometry_distance_m) for r in res.runs if not r.fell]
-    return survey, falls
-
-
-def odometry_lut_heldout(lut, speeds_mm_s, runs: int, distance_mm: float, offsets: str, seed: int,
-                         params: WalkParams | None = None, calibration: str | None = None, oracle: bool = True,
-                         executor=None) -> dict:
-    """Apply `lut` (naokit.walk.odometry_lut.OdometryLut) to held-out walks of the same robot
-    (run seed `seed + HELDOUT_RUN_SEED`): mean |heading error| after `distance_mm` before and
-    after the correction, per speed and overall; for comparison the cause corrected instead:
-    the same walks with the robot's true joint offsets as calibration (`oracle`, the best any
-    leg calibration can do) and with a `calibration` file (e.g. from `naokit legs`)."""
-    rs = seed + HELDOUT_RUN_SEED
-    per_speed = []
-    before_all, after_all, cal_all, orc_all = [], [], [], []
-    falls = 0
-    for v in speeds_mm_s:
-        res = evaluate_straight_walk(v, distance_mm, runs, offsets, None, seed, params,
-                                     start_mm=(-3200.0, 0.0), heading=0.0, run_seed=rs, executor=executor)
-        falls += res.falls
-        ok = [r for r in res.runs if not r.fell]
-        b = [abs(r.odometry_heading_error_deg) for r in ok]
-        a = [abs(lut.corrected_heading_error(r.odometry_heading_error_deg, v, r.odometry_distance_m)) for r in ok]
-        _, extra = lut.rate(v)
-        row = {"speed_mm_s": v, "runs": runs, "falls": res.falls, "extrapolated": extra,
-               "heading_error_before_deg": float(np.mean(b)) if b else None,
-               "heading_error_after_deg": float(np.mean(a)) if a else None,
-               "path_deviation_deg_per_mm": float(np.mean([abs(r.deviation_deg_per_mm) for r in ok])) if ok else None}
-        before_all += b
-        after_all += a
-        for label, cal_file, cal_obj, acc in (("calibration", calibration, None, cal_all),
-                                              ("oracle", None, "oracle", orc_all)):
-            if (label == "calibration" and calibration is None) or (label == "oracle" and not oracle):
-                continue
-            obj = None
-            if cal_obj == "oracle":
-                from naokit.robot.calibration import JointCalibration
-
-                obj = JointCalibration(simio.faults_for(offsets, seed).encoder_offsets)
-            rc = evaluate_straight_walk(v, distance_mm, runs, offsets, cal_file, seed, params,
-                                        start_mm=(-3200.0, 0.0), heading=0.0, run_seed=rs, calibration_obj=obj,
-                                        executor=executor)
-            okc = [r for r in rc.runs if not r.fell]
-            h = [abs(r.odometry_heading_error_deg) for r in okc]
-            acc += h
-            row[f"heading_error_{label}_deg"] = float(np.mean(h)) if h else None
-            row[f"path_deviation_{label}_deg_per_mm"] = float(np.mean([abs(r.deviation_deg_per_mm) for r in okc])) if okc else None
-            falls += rc.falls
-        per_speed.append(row)
-    out = {"heading_error_before_deg": float(np.mean(before_all)) if before_all else None,
-           "heading_error_after_deg": float(np.mean(after_all)) if after_all else None,
-           "falls": falls, "speeds": per_speed, "heldout_run_seed": rs, "robot_seed": seed, "offsets": offsets,
-           "distance_mm": distance_mm}
-    if orc_all:
-        out["heading_error_oracle_calibration_deg"] = float(np.mean(orc_all))
-    if cal_all:
-        out["heading_error_calibration_deg"] = float(np.mean(cal_all))
-    return out
