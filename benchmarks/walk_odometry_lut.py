@@ -65,6 +65,13 @@ def options(ap) -> None:
                     help="held-out walks per speed with the true offsets as calibration (the first of --runs)")
     ap.add_argument("--speeds", type=_ints, default=[100, 200, 300], help="walking speeds [mm/s], comma-separated")
     ap.add_argument("--distance", type=cc.positive_float("mm", 10000), default=1000.0, help="walk length [mm]")
+    ap.add_argument("--tuning-robots", type=_ints, default=[1, 2],
+                    help="robots whose walks were looked at while the method was chosen: reported apart")
+    ap.add_argument("--legs-runs", type=cc.nonneg_int(1000), default=5,
+                    help="held-out walks per speed with the robot's leg calibration (`naokit legs`, --legs-method; "
+                         "0 = none)")
+    ap.add_argument("--legs-method", choices=["sensors", "currents", "summed", "matched"], default="sensors",
+                    help="leg calibration method for that column (torso template; default sensors: cheap)")
     ap.add_argument("--cache", type=cc.output_file_with_suffix(".jsonl"), default=None,
                     help="keep finished robots' walks here and reuse them (resume)")
     add_executor_options(ap)
@@ -76,19 +83,43 @@ def _key(a, robot: int) -> dict:
             "oracle_runs": a.oracle_runs, "distance": a.distance, "realism": from_args(a).to_json()}
 
 
-def _cached(a) -> dict[int, dict]:
+def _legs_key(a, robot: int) -> dict:
+    return _key(a, robot) | {"legs_runs": a.legs_runs, "legs_method": a.legs_method}
+
+
+def _cached(a) -> tuple[dict[int, tuple], dict[int, dict]]:
+    """(robot -> (survey, held-out walks), robot -> leg-calibration entry) from `--cache`."""
+    walks, legs = {}, {}
     if not a.cache or not Path(a.cache).exists():
-        return {}
-    out = {}
+        return walks, legs
     for line in Path(a.cache).read_text().splitlines():
         try:
             e = json.loads(line)
         except json.JSONDecodeError:
             continue  # a line cut by an interrupted write
-        if isinstance(e, dict) and e.get("key") == _key(a, e.get("key", {}).get("robot")):
-            out[e["key"]["robot"]] = {float(k): v for k, v in e["survey"].items()}, \
+        if not isinstance(e, dict) or not isinstance(e.get("key"), dict):
+            continue
+        robot = e["key"].get("robot")
+        if e.get("kind") == "legs" and e["key"] == _legs_key(a, robot):
+            legs[robot] = {"rms_all_deg": e["rms_all_deg"], "held": {float(k): v for k, v in e["held"].items()}}
+        elif "survey" in e and e["key"] == _key(a, robot):
+            walks[robot] = {float(k): v for k, v in e["survey"].items()}, \
                 {lab: {float(k): v for k, v in d.items()} for lab, d in e["held"].items()}
-    return out
+    return walks, legs
+
+
+def legs_walks(a, robot: int, executor) -> dict:
+    """The robot calibrated by `naokit legs` (method `--legs-method`, torso template) and walked on
+    the held-out run seeds: the cause corrected by a real estimate instead of the true offsets."""
+    from naokit.calibrate.run import calibrate_sim, calibration_of
+    from naokit.walk import simio
+    from naokit.walk.odometry_experiment import walks
+
+    cal = calibrate_sim(a.legs_method, simio.faults_for("factory", robot), seed=robot, fixture="torso")
+    obj = calibration_of(cal)
+    held = {float(v): walks(v, a.legs_runs, a.distance, "factory", robot, None, robot + HELDOUT_RUN_SEED,
+                            calibration_obj=obj, executor=executor) for v in a.speeds}
+    return {"rms_all_deg": cal.rms_all_deg, "held": held}
 
 
 def _r(x, n=2):
@@ -120,7 +151,7 @@ def robot_result(a, robot: int, survey: dict, held: dict) -> dict:
 
 
 def bench(a, executor, progress) -> dict:
-    cache = _cached(a)
+    cache, legs_cache = _cached(a)
     per_robot = []
     for robot in a.robots:
         if robot in cache:
@@ -133,7 +164,18 @@ def bench(a, executor, progress) -> dict:
             if a.cache:
                 with open(a.cache, "a") as f:  # one line per robot; a cut line is skipped when read
                     f.write(json.dumps({"key": _key(a, robot), "survey": survey, "held": held}) + "\n")
-        per_robot.append(robot_result(a, robot, survey, held))
+        legs = None
+        if a.legs_runs:
+            legs = legs_cache.get(robot)
+            if legs is None:
+                progress(f"robot {robot}: leg calibration ({a.legs_method}) + {a.legs_runs} walks per speed")
+                legs = legs_walks(a, robot, executor)
+                if a.cache:
+                    with open(a.cache, "a") as f:
+                        f.write(json.dumps({"key": _legs_key(a, robot), "kind": "legs"} | legs) + "\n")
+            held = held | {"calibration": legs["held"]}
+        per_robot.append(robot_result(a, robot, survey, held) | ({"legs_rms_offset_error_deg": legs["rms_all_deg"]}
+                                                                 if legs else {}))
     return _report(a, per_robot)
 
 
@@ -143,10 +185,11 @@ def _report(a, per_robot: list[dict]) -> dict:
         h, robot = p["heldout"], p["robot"]
         b, f, o, br = (h["heading_error_before_deg"], h["heading_error_after_deg"],
                        h.get("heading_error_oracle_calibration_deg"), h.get("best_ratio_from_survey"))
+        lg = h.get("heading_error_calibration_deg")
         dev = [s["path_deviation_deg_per_mm"] for s in h["speeds"] if s.get("path_deviation_deg_per_mm") is not None]
         devo = [s["path_deviation_oracle_deg_per_mm"] for s in h["speeds"] if s.get("path_deviation_oracle_deg_per_mm") is not None]
         p["hard"] = br is None or br > HARD_RATIO
-        heading.append([robot, _r(b), _r(f), _r(o), _r(f / b) if b and f is not None else None, _r(br),
+        heading.append([robot, _r(b), _r(f), _r(o), _r(lg), _r(f / b) if b and f is not None else None, _r(br),
                         "hard" if p["hard"] else "easy", p["lut"]["model"],
                         _r(statistics.fmean(dev), 5) if dev else None, _r(statistics.fmean(devo), 5) if devo else None,
                         h["falls"]])
@@ -162,17 +205,25 @@ def _report(a, per_robot: list[dict]) -> dict:
         terms.append([robot, _r(c["achieved_speed_mm_s"]), _r(c["duration_s"]), _r(c["true_heading_change_deg"]), c["walks"],
                       " / ".join(f"{ach['survey'][s]:.0f}, {ach['heldout'][s]:.0f}" for s in sorted(ach["survey"]))])
     summary = []
-    for name, group in (("all robots", per_robot), ("easy (best ratio <= 0.5)", [p for p in per_robot if not p["hard"]]),
-                        ("hard (best ratio > 0.5)", [p for p in per_robot if p["hard"]])):
+    tuning = [p for p in per_robot if p["robot"] in a.tuning_robots]
+    fresh = [p for p in per_robot if p["robot"] not in a.tuning_robots]
+    for name, group in (("held-out robots, easy (best ratio <= 0.5)", [p for p in fresh if not p["hard"]]),
+                        ("held-out robots, hard (best ratio > 0.5)", [p for p in fresh if p["hard"]]),
+                        ("held-out robots, all", fresh), ("tuning robots", tuning)):
         if not group:
             continue
-        bs = [p["heldout"]["heading_error_before_deg"] for p in group]
-        fs = [p["heldout"]["heading_error_after_deg"] for p in group]
-        os_ = [p["heldout"].get("heading_error_oracle_calibration_deg") for p in group]
+        h = [p["heldout"] for p in group]
+        bs = [x["heading_error_before_deg"] for x in h]
+        fs = [x["heading_error_after_deg"] for x in h]
         ratios = [f / b for b, f in zip(bs, fs, strict=True) if b]
+
+        def med(key, h=h):
+            v = [x.get(key) for x in h if x.get(key) is not None]
+            return _r(statistics.median(v)) if v else None
+
         summary.append([name, ", ".join(str(p["robot"]) for p in group), _r(statistics.median(bs)),
-                        _r(statistics.median(fs)), _r(statistics.median(ratios)),
-                        _r(statistics.median([x for x in os_ if x is not None])) if any(x is not None for x in os_) else None,
+                        _r(statistics.median(fs)), _r(statistics.median(ratios)), med("scatter_floor_deg"),
+                        med("heading_error_oracle_calibration_deg"), med("heading_error_calibration_deg"),
                         f"{sum(r <= 0.5 for r in ratios)}/{len(ratios)}"])
     sizes = sorted(per_robot[0]["survey_size_after_deg"]) if per_robot else []
     walks = f"{a.survey_runs} survey + {a.runs} held-out walks per speed and robot"
@@ -181,8 +232,9 @@ def _report(a, per_robot: list[dict]) -> dict:
     return {
         "benchmark": "walk_odometry_lut",
         "seeds": {"robots": a.robots, "survey runs": "robot seed", "held-out runs": f"robot seed + {HELDOUT_RUN_SEED}",
-                  "tuning": "none: the table has no tuned constant; the fits and the hard-case rule (best ratio > 0.5) "
-                            "are fixed by statistics, chosen after the earlier robot 1-2 run (6 walks)"},
+                  "tuning robots": a.tuning_robots,
+                  "tuning": "the table has no tuned constant; the fits, the auto rule and the hard-case rule (best ratio "
+                            "> 0.5) were chosen looking at robots 1-2 only (reported apart)"},
         "scene_set": f"{a.distance / 1000:.0f} m straight walks from the penalty mark towards the centre at "
                      f"{', '.join(map(str, a.speeds))} mm/s, factory encoder offsets",
         "robots": per_robot, "realism": from_args(a).to_json(),
@@ -190,12 +242,13 @@ def _report(a, per_robot: list[dict]) -> dict:
             {"name": "heading", "title": f"Odometry heading error after {a.distance / 1000:.0f} m on held-out walks "
                                          f"({walks}; {a.oracle_runs} calibrated): table vs correcting the cause",
              "columns": ["robot seed", "without table [deg]", "with table [deg]", "true offsets as calibration [deg]",
-                         "with / without", "best ratio (survey)", "case", "fit", "path deviation [deg/mm]",
+                         f"legs calibration ({a.legs_method}) [deg]", "with / without", "best ratio (survey)", "case", "fit", "path deviation [deg/mm]",
                          "path deviation calibrated [deg/mm]", "falls"], "rows": heading},
             {"name": "summary", "title": "Medians over the robots, hard cases apart (hard: even a perfect per-speed "
                                          "table cannot halve the error, predicted from the survey alone)",
              "columns": ["robots", "seeds", "without table [deg]", "with table [deg]", "with / without",
-                         "true offsets as calibration [deg]", "halved"], "rows": summary},
+                         "scatter floor [deg]", "true offsets as calibration [deg]",
+                         f"legs calibration ({a.legs_method}) [deg]", "halved"], "rows": summary},
             {"name": "scatter", "title": "Systematic part vs scatter of the held-out heading error per speed "
                                          "(signed means; se = standard error of the mean)",
              "columns": ["robot seed", "speed [mm/s]", "walks", "mean before [deg]", "mean after [deg]", "se [deg]",

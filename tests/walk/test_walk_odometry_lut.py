@@ -1,18 +1,81 @@
 """Odometry correction table (report 4.1): building, interpolation, correction, broken tables."""
 
 import json
+import math
 
+import numpy as np
 import pytest
+from scipy import stats
 
 from naokit.cli import main
 from naokit.errors import InputError
-from naokit.walk.odometry_lut import FORMAT, build_lut, load_lut
+from naokit.walk.odometry_lut import FORMAT, best_ratio, build_lut, evaluate, expected_abs, load_lut
+
+
+def _walks(rng, rate_deg_per_m, sigma_deg, n):
+    """n walks of about 1 m with a known heading bias per metre plus normal scatter per walk."""
+    d = rng.uniform(0.9, 1.1, n)
+    return [(float(rate_deg_per_m * di + rng.normal(0.0, sigma_deg)), float(di)) for di in d]
+
+
+def test_table_recovers_a_known_heading_bias_per_metre_and_leaves_only_the_scatter():
+    rng = np.random.default_rng(7)
+    truth = {100.0: 6.0, 200.0: 4.0, 300.0: 2.0}  # deg per m, linear in speed: 8 - 0.02 v
+    sigma = 0.8
+    survey = {v: _walks(rng, r, sigma, 40) for v, r in truth.items()}
+    lut = build_lut(survey)  # auto
+    assert lut.model in ("linear", "speed")
+    for row in lut.rows:
+        assert abs(row.heading_error_deg_per_m - truth[row.speed_mm_s]) < 3 * row.se_deg_per_m + 1e-9
+        # standard error of a mean of 40 walks, or of a straight line through 3 x 40 walks at 100/200/300
+        se = sigma / math.sqrt(40) if lut.model == "speed" else \
+            sigma * math.sqrt(1 / 120 + (row.speed_mm_s - 200.0) ** 2 / (80 * 100.0 ** 2))
+        assert row.se_deg_per_m == pytest.approx(se, rel=0.25)
+    assert lut.rate(150.0)[0] == pytest.approx(5.0, abs=0.3)
+    held = {v: _walks(rng, r, sigma, 400) for v, r in truth.items()}
+    res = evaluate(lut, held)
+    # before: the folded normal of bias + scatter; after: what is left is the scatter, E|N(0, sigma)|
+    floor = stats.foldnorm(0.0, scale=sigma).mean()
+    assert res["heading_error_after_deg"] == pytest.approx(floor, rel=0.1)
+    assert res["scatter_floor_deg"] == pytest.approx(floor, rel=0.1)
+    assert res["heading_error_before_deg"] == pytest.approx(4.0, rel=0.05)
+    assert res["systematic_before_deg"] == pytest.approx(math.sqrt((36 + 16 + 4) / 3), rel=0.05)
+    assert res["systematic_after_deg"] < 3 * res["systematic_after_se_deg"] + 0.05
+
+
+def test_pure_scatter_cannot_be_halved_and_best_ratio_predicts_it():
+    # bias equal to the scatter: even a perfect table leaves E|N(0,s)| / E|N(s,s)| of the error
+    for mu in (0.5, 1.0, 3.0):
+        assert expected_abs(mu, 1.3) == pytest.approx(stats.foldnorm(mu / 1.3, scale=1.3).mean(), rel=1e-9)
+    rng = np.random.default_rng(11)
+    survey = {100.0: _walks(rng, 1.0, 1.0, 2000), 200.0: _walks(rng, 1.0, 1.0, 2000)}
+    exact = stats.foldnorm(0.0, scale=1.0).mean() / stats.foldnorm(1.0, scale=1.0).mean()
+    assert best_ratio(survey) == pytest.approx(exact, rel=0.05)
+    assert exact > 0.5
+    lut = build_lut(survey)
+    held = {v: _walks(rng, 1.0, 1.0, 2000) for v in survey}
+    res = evaluate(lut, held)
+    assert res["heading_error_after_deg"] / res["heading_error_before_deg"] == pytest.approx(exact, rel=0.08)
+
+
+def test_auto_pools_the_speeds_when_they_do_not_differ():
+    rng = np.random.default_rng(3)
+    survey = {v: _walks(rng, -5.0, 3.0, 8) for v in (100.0, 200.0, 300.0)}
+    lut = build_lut(survey)
+    assert lut.model == "constant"
+    assert set(lut.cv_rmse_deg_per_m) == {"speed", "linear", "constant"}
+    rates = {r.heading_error_deg_per_m for r in lut.rows}
+    assert len(rates) == 1
+    with pytest.raises(InputError, match="unknown model"):
+        build_lut(survey, model="spline")
+    with pytest.raises(InputError, match="linear"):
+        build_lut({100.0: [(1.0, 1.0), (2.0, 1.0)]}, model="linear")
 
 
 def test_table_is_the_mean_error_per_metre_and_corrects_a_walk_with_that_error(tmp_path):
     # survey: at 100 mm/s the odometry over-reports the heading by 2 deg per m, at 300 by -4
     survey = {100.0: [(2.0, 1.0), (2.2, 1.1), (1.8, 0.9)], 300.0: [(-4.0, 1.0), (-3.6, 0.9)]}
-    lut = build_lut(survey, robot="r", offsets="factory")
+    lut = build_lut(survey, robot="r", offsets="factory", model="speed")
     assert [r.speed_mm_s for r in lut.rows] == [100.0, 300.0]
     assert lut.rows[0].heading_error_deg_per_m == pytest.approx(2.0)
     assert lut.rows[1].heading_error_deg_per_m == pytest.approx(-4.0)
@@ -53,7 +116,15 @@ def test_cli_broken_table_exits_2_before_walking(tmp_path, capsys):
     f = tmp_path / "lut.json"
     f.write_text("{")
     assert main(["walk", "odometry", "--apply-lut", str(f), "--json"]) == 2
+    out = capsys.readouterr()
+    assert "lut.json" in json.loads(out.out)["error"] and "Traceback" not in out.err
     assert main(["walk", "odometry", "--apply-lut", str(tmp_path / "missing.json")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not found" in err[0]
+    f.write_text(json.dumps({"format": FORMAT, "version": 1, "rows": [{"speed_mm_s": 100, "heading_error_deg_per_m": None}]}))
+    assert main(["walk", "odometry", "--apply-lut", str(f)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "finite number" in err[0]
 
 
 def test_survey_with_every_walk_fallen_builds_nothing():
@@ -69,3 +140,38 @@ def test_table_from_survey_halves_the_heading_error_on_heldout_walks(tmp_path, c
     assert main(["walk", "odometry", "--speeds", "150", "--runs", "2", "--seed", "3", "--apply-lut", str(f), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["heading_error_after_deg"] <= 0.5 * out["heading_error_before_deg"]
+    # the cause corrected (true offsets as calibration) on the same held-out seeds also beats no correction
+    assert out["heading_error_oracle_calibration_deg"] < out["heading_error_before_deg"]
+    assert out["scatter_floor_deg"] <= out["heading_error_before_deg"]
+
+
+def test_judge_and_correlations_on_walk_records():
+    """The held-out summary of `naokit walk odometry --apply-lut` on records with a known
+    structure: the odometry misses a random part of the true turn (the error is minus the
+    unseen turn), so the corrected error correlates fully with the true heading change."""
+    from naokit.walk.odometry_experiment import correlations, judge
+
+    rng = np.random.default_rng(5)
+
+    def rec(v, unseen):
+        return {"heading_error_deg": 4.0 - unseen, "odometry_distance_m": 1.0, "achieved_speed_mm_s": v * 0.95,
+                "duration_s": 1000.0 / v + 4.0, "true_heading_change_deg": -4.0 + unseen,
+                "deviation_deg_per_mm": 0.004, "fell": False}
+
+    held = {"plain": {v: [rec(v, u) for u in rng.normal(0, 1.0, 30)] for v in (100.0, 300.0)},
+            "oracle": {v: [rec(v, 4.0 + u)  for u in rng.normal(0, 0.5, 10)] for v in (100.0, 300.0)}}
+    held["plain"][300.0].append(rec(300.0, 0.0) | {"fell": True, "heading_error_deg": 90.0})
+    survey = {v: [rec(v, u) for u in rng.normal(0, 1.0, 30)] for v in (100.0, 300.0)}
+    from naokit.walk.odometry_experiment import pairs
+
+    lut = build_lut({v: pairs(rs) for v, rs in survey.items()})
+    res = judge(lut, held, survey)
+    assert res["falls"] == 1  # counted, and left out of the errors
+    assert res["heading_error_before_deg"] == pytest.approx(4.0, abs=0.3)
+    assert res["heading_error_after_deg"] == pytest.approx(stats.foldnorm(0.0).mean(), rel=0.25)
+    assert res["heading_error_oracle_calibration_deg"] == pytest.approx(stats.foldnorm(0.0, scale=0.5).mean(), rel=0.35)
+    assert res["best_ratio_from_survey"] < 0.5
+    c = correlations(lut, held["plain"])
+    assert c["true_heading_change_deg"] == pytest.approx(-1.0, abs=1e-9)
+    assert c["achieved_speed_mm_s"] is None  # no spread within a speed: nothing to correlate
+    assert c["walks"] == 60

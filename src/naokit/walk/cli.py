@@ -45,6 +45,9 @@ def register(sub) -> None:
     o.add_argument("--apply-lut", default=None, metavar="FILE",
                    help="apply a correction table to held-out walks of the same robot: heading error before/after, "
                         "and with the cause corrected (true joint offsets; --calibration FILE too if given)")
+    o.add_argument("--model", choices=["auto", "speed", "linear", "constant"], default="auto",
+                   help="with --out: the table's fit over the survey walks: auto (default: the fit with the smallest "
+                        "leave-one-out error), speed (the report's mean per speed), linear in speed, constant")
     _common(o)
     add_realism_args(o)
     o.set_defaults(func=_odometry)
@@ -197,20 +200,22 @@ def _odometry(args) -> int:
 def _odometry_build(args, speeds) -> int:
     from pathlib import Path
 
-    from naokit.walk.evaluation import odometry_lut_survey
+    from naokit.walk.odometry_experiment import pairs, survey_walks
     from naokit.walk.odometry_lut import build_lut
 
     out = Path(args.out)
     if out.is_dir() or not out.parent.is_dir():
         raise InputError(f"--out {args.out}: not a writable file path (does the folder exist?)")
-    survey, falls = odometry_lut_survey(speeds, args.runs, args.distance, args.offsets, args.seed, _load(args),
-                                        args.calibration)
-    lut = build_lut(survey, robot=f"simulated NAO, seed {args.seed}", offsets=args.offsets)
+    survey = survey_walks(speeds, args.runs, args.distance, args.offsets, args.seed, _load(args), args.calibration)
+    falls = sum(r["fell"] for rs in survey.values() for r in rs)
+    lut = build_lut({v: pairs(rs) for v, rs in survey.items()}, robot=f"simulated NAO, seed {args.seed}",
+                    offsets=args.offsets, model=args.model)
     lut.save(out)
     lines = [f"odometry correction table ({args.runs} survey walks of {args.distance:.0f} mm per speed, robot seed "
-             f"{args.seed}, offsets {args.offsets}; {falls} falls) -> {out}",
-             f"{'speed [mm/s]':>12} {'heading error [deg/m]':>22} {'std':>6} {'runs':>5}"]
-    lines += [f"{r.speed_mm_s:12.0f} {r.heading_error_deg_per_m:22.2f} {r.std_deg_per_m:6.2f} {r.runs:5d}" for r in lut.rows]
+             f"{args.seed}, offsets {args.offsets}; {falls} falls; fit {lut.model}) -> {out}",
+             f"{'speed [mm/s]':>12} {'heading error [deg/m]':>22} {'se':>6} {'std':>6} {'runs':>5}"]
+    lines += [f"{r.speed_mm_s:12.0f} {r.heading_error_deg_per_m:22.2f} {r.se_deg_per_m:6.2f} {r.std_deg_per_m:6.2f} {r.runs:5d}"
+              for r in lut.rows]
     res = lut.to_json()
     res.update({"file": str(out), "falls": falls, "realism": current_realism().to_json()})
     emit(res, args.json, "\n".join(lines))
@@ -218,12 +223,14 @@ def _odometry_build(args, speeds) -> int:
 
 
 def _odometry_apply(args, speeds) -> int:
-    from naokit.walk.evaluation import odometry_lut_heldout
+    from naokit.walk.odometry_experiment import HELDOUT_RUN_SEED, heldout_walks, judge
     from naokit.walk.odometry_lut import load_lut
 
     lut = load_lut(args.apply_lut)  # a broken table fails here, before any walk
-    res = odometry_lut_heldout(lut, speeds, args.runs, args.distance, args.offsets, args.seed, _load(args),
-                               args.calibration)
+    res = judge(lut, heldout_walks(speeds, args.runs, args.distance, args.offsets, args.seed, _load(args),
+                                   args.calibration))
+    res.update({"heldout_run_seed": args.seed + HELDOUT_RUN_SEED, "robot_seed": args.seed, "offsets": args.offsets,
+                "distance_mm": args.distance})
     res["realism"] = current_realism().to_json()
     res["table"] = args.apply_lut
 
@@ -239,6 +246,10 @@ def _odometry_apply(args, speeds) -> int:
                      + ("  (beyond the table: held at its last row)" if r["extrapolated"] else ""))
     lines.append(f"all    {f(res['heading_error_before_deg'])} {f(res['heading_error_after_deg'])} "
                  f"{f(res.get('heading_error_oracle_calibration_deg')):>13}; falls {res['falls']}")
+    if res.get("scatter_floor_deg") is not None:
+        lines.append(f"systematic part (rms of the per-speed mean error) {res['systematic_before_deg']:.2f} -> "
+                     f"{res['systematic_after_deg']:.2f} deg (se {res['systematic_after_se_deg']:.2f}); scatter floor "
+                     f"{res['scatter_floor_deg']:.2f} deg (no per-speed table gets below it)")
     lines.append("the table corrects the odometry's belief only: the robot still walks the same curve "
                  "(path deviation unchanged); fixing the joint offsets straightens the walk and the odometry")
     emit(res, args.json, "\n".join(lines))

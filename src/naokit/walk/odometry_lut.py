@@ -226,8 +226,10 @@ def evaluate(lut: OdometryLut, heldout: dict[float, list[tuple[float, float]]]) 
     per_speed, before, after, floor = [], [], [], []
     for v in sorted(heldout):
         runs = [(e, d) for e, d in heldout[v] if math.isfinite(e)]
-        if not runs:
-            per_speed.append({"speed_mm_s": v, "runs": 0})
+        if not runs:  # every walk fell
+            per_speed.append({"speed_mm_s": v, "runs": 0, "extrapolated": lut.rate(v)[1]}
+                             | dict.fromkeys(("heading_error_before_deg", "heading_error_after_deg", "mean_before_deg",
+                                              "mean_after_deg", "se_mean_deg", "std_deg", "scatter_floor_deg")))
             continue
         b = [e for e, _ in runs]
         a = [lut.corrected_heading_error(e, v, d) for e, d in runs]
