@@ -145,7 +145,11 @@ def robot_result(a, robot: int, survey: dict, held: dict) -> dict:
     by_size = {k: evaluate(build_lut(_survey_subset(survey, k)), plain)["heading_error_after_deg"] for k in sizes}
     ach = {kind: {v: statistics.fmean([r["achieved_speed_mm_s"] for r in rs if not r["fell"]] or [0.0])
                   for v, rs in d.items()} for kind, d in (("survey", survey), ("heldout", held["plain"]))}
-    return {"robot": robot, "lut": lut.to_json(), "heldout": res, "variants_after_deg": variants,
+    sv = {}
+    for v, rs in survey.items():
+        e = [x for x, _ in pairs(rs)]
+        sv[v] = (statistics.fmean(e), statistics.stdev(e) / len(e) ** 0.5) if len(e) > 1 else (None, None)
+    return {"robot": robot, "lut": lut.to_json(), "heldout": res, "survey_mean_se_deg": sv, "variants_after_deg": variants,
             "survey_size_after_deg": by_size, "correlations": correlations(lut, held["plain"]),
             "achieved_speed_mm_s": ach, "walks": {"survey": survey, "heldout": held}}
 
@@ -180,7 +184,7 @@ def bench(a, executor, progress) -> dict:
 
 
 def _report(a, per_robot: list[dict]) -> dict:
-    heading, scatter, variants, terms = [], [], [], []
+    heading, scatter, variants, terms, zs = [], [], [], [], []
     for p in per_robot:
         h, robot = p["heldout"], p["robot"]
         b, f, o, br = (h["heading_error_before_deg"], h["heading_error_after_deg"],
@@ -195,8 +199,12 @@ def _report(a, per_robot: list[dict]) -> dict:
                         h["falls"]])
         for s in h["speeds"]:
             if s.get("runs"):
-                scatter.append([robot, s["speed_mm_s"], s["runs"], _r(s["mean_before_deg"]), _r(s["mean_after_deg"]),
-                                _r(s["se_mean_deg"]), _r(s["std_deg"]), _r(s["scatter_floor_deg"]),
+                sm, sse = p["survey_mean_se_deg"][s["speed_mm_s"]]
+                z = (s["mean_before_deg"] - sm) / (sse ** 2 + s["se_mean_deg"] ** 2) ** 0.5 if sm is not None and sse else None
+                if z is not None:
+                    zs.append(z)
+                scatter.append([robot, s["speed_mm_s"], s["runs"], _r(sm), _r(s["mean_before_deg"]), _r(z),
+                                _r(s["mean_after_deg"]), _r(s["se_mean_deg"]), _r(s["std_deg"]), _r(s["scatter_floor_deg"]),
                                 _r(s["heading_error_before_deg"]), _r(s["heading_error_after_deg"])])
         v, z = p["variants_after_deg"], p["survey_size_after_deg"]
         variants.append([robot, _r(b), _r(v["speed"]), _r(v["linear"]), _r(v["constant"]), _r(f)]
@@ -229,6 +237,7 @@ def _report(a, per_robot: list[dict]) -> dict:
     walks = f"{a.survey_runs} survey + {a.runs} held-out walks per speed and robot"
     for p in per_robot:  # keys to strings for strict JSON
         p["survey_size_after_deg"] = {str(k): v for k, v in p["survey_size_after_deg"].items()}
+        p["survey_mean_se_deg"] = {str(k): v for k, v in p["survey_mean_se_deg"].items()}
     return {
         "benchmark": "walk_odometry_lut",
         "seeds": {"robots": a.robots, "survey runs": "robot seed", "held-out runs": f"robot seed + {HELDOUT_RUN_SEED}",
@@ -238,6 +247,9 @@ def _report(a, per_robot: list[dict]) -> dict:
         "scene_set": f"{a.distance / 1000:.0f} m straight walks from the penalty mark towards the centre at "
                      f"{', '.join(map(str, a.speeds))} mm/s, factory encoder offsets",
         "robots": per_robot, "realism": from_args(a).to_json(),
+        # rms of z = (held-out mean - survey mean) / combined standard error over robots x speeds:
+        # about 1 when the survey and held-out walks differ by chance only
+        "survey_heldout_rms_z": _r((statistics.fmean([z * z for z in zs])) ** 0.5) if zs else None,
         "tables": [
             {"name": "heading", "title": f"Odometry heading error after {a.distance / 1000:.0f} m on held-out walks "
                                          f"({walks}; {a.oracle_runs} calibrated): table vs correcting the cause",
@@ -250,9 +262,10 @@ def _report(a, per_robot: list[dict]) -> dict:
                          "scatter floor [deg]", "true offsets as calibration [deg]",
                          f"legs calibration ({a.legs_method}) [deg]", "halved"], "rows": summary},
             {"name": "scatter", "title": "Systematic part vs scatter of the held-out heading error per speed "
-                                         "(signed means; se = standard error of the mean)",
-             "columns": ["robot seed", "speed [mm/s]", "walks", "mean before [deg]", "mean after [deg]", "se [deg]",
-                         "std [deg]", "scatter floor [deg]", "|error| before [deg]", "|error| after [deg]"], "rows": scatter},
+                                         "(signed means; se = standard error of the held-out mean; z = held-out minus "
+                                         "survey mean over their combined standard error)",
+             "columns": ["robot seed", "speed [mm/s]", "walks", "survey mean [deg]", "mean before [deg]",
+                         "z held-out vs survey", "mean after [deg]", "se [deg]", "std [deg]", "scatter floor [deg]", "|error| before [deg]", "|error| after [deg]"], "rows": scatter},
             {"name": "variants", "title": "Held-out |heading error| [deg] by fit and by survey size (auto fit)",
              "columns": ["robot seed", "without table", "speed (report)", "linear", "constant", "auto (default)"]
                         + [f"auto, {k} survey walks" for k in sizes] + ["scatter floor"], "rows": variants},

@@ -161,9 +161,11 @@ def _getup(r: Results) -> str:
 
 
 def _lut(r: Results) -> str:
-    t = r.table("walk_odometry_lut", "heading")
-    i, j = t["columns"].index("without table [deg]"), t["columns"].index("with table [deg]")
-    return ", ".join(f"robot {row[0]}: {row[i]} -> {row[j]} deg" for row in t["rows"])
+    t = r.table("walk_odometry_lut", "summary")  # medians per robot group, hard cases apart
+    c = t["columns"]
+    i, j, h = c.index("without table [deg]"), c.index("with table [deg]"), c.index("halved")
+    return "; ".join(f"{row[0]} {row[1]}: median {row[i]} -> {row[j]} deg, halved {row[h]}"
+                     for row in t["rows"] if not row[0].endswith(", all"))
 
 
 def _game(r: Results) -> str:

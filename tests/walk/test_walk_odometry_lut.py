@@ -175,3 +175,52 @@ def test_judge_and_correlations_on_walk_records():
     assert c["true_heading_change_deg"] == pytest.approx(-1.0, abs=1e-9)
     assert c["achieved_speed_mm_s"] is None  # no spread within a speed: nothing to correlate
     assert c["walks"] == 60
+
+
+def _bench_module():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "walk_odometry_lut.py"
+    spec = importlib.util.spec_from_file_location("walk_odometry_lut_bench", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_benchmark_report_puts_a_robot_with_bias_below_its_scatter_among_the_hard_cases():
+    """The benchmark's tables from walk records with a known structure: robot 11 has a bias of
+    4 scatters (a table halves its error), robot 12 a bias of half a scatter (nothing can)."""
+    import argparse
+
+    bench = _bench_module()
+    rng = np.random.default_rng(9)
+
+    def recs(bias, sigma, n, v):
+        return [{"heading_error_deg": float(bias + rng.normal(0, sigma)), "odometry_distance_m": 1.0,
+                 "achieved_speed_mm_s": 0.8 * v + float(rng.normal(0, 3)), "duration_s": 1000.0 / v + 4.0,
+                 "true_heading_change_deg": 0.0, "deviation_deg_per_mm": 0.003, "fell": False} for _ in range(n)]
+
+    a = argparse.Namespace(robots=[11, 12], speeds=[100, 300], runs=40, survey_runs=40, oracle_runs=10, distance=1000.0,
+                           tuning_robots=[], legs_method="sensors", legs_runs=0, realism="realistic",
+                           realism_off=[], noise_scale=1.0)
+    per_robot = []
+    for robot, bias in ((11, 8.0), (12, 1.0)):
+        survey = {float(v): recs(bias, 2.0, 40, v) for v in a.speeds}
+        held = {"plain": {float(v): recs(bias, 2.0, 40, v) for v in a.speeds},
+                "oracle": {float(v): recs(0.0, 2.0, 10, v) for v in a.speeds}}
+        per_robot.append(bench.robot_result(a, robot, survey, held))
+    res = bench._report(a, per_robot)
+    json.dumps(res, allow_nan=False)  # strict JSON, as `naokit bench` saves it
+    tables = {t["name"]: t for t in res["tables"]}
+    cols = tables["heading"]["columns"]
+    rows = {r[0]: dict(zip(cols, r, strict=True)) for r in tables["heading"]["rows"]}
+    assert rows[11]["case"] == "easy" and rows[12]["case"] == "hard"
+    assert rows[11]["with / without"] < 0.5 < rows[12]["with / without"]
+    # the best ratio predicted from the survey: folded-normal means, E|N(0,2)| / E|N(1,2)| for robot 12
+    assert rows[12]["best ratio (survey)"] == pytest.approx(
+        stats.foldnorm(0.0, scale=2.0).mean() / stats.foldnorm(0.5, scale=2.0).mean(), abs=0.08)
+    summary = {r[0]: r for r in tables["summary"]["rows"]}
+    assert summary["held-out robots, easy (best ratio <= 0.5)"][1] == "11"
+    assert summary["held-out robots, hard (best ratio > 0.5)"][1] == "12"
+    assert 0.3 < res["survey_heldout_rms_z"] < 2.0  # same distribution: differences are chance
