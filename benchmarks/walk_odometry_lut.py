@@ -241,9 +241,9 @@ def _report(a, per_robot: list[dict]) -> dict:
     return {
         "benchmark": "walk_odometry_lut",
         "seeds": {"robots": a.robots, "survey runs": "robot seed", "held-out runs": f"robot seed + {HELDOUT_RUN_SEED}",
-                  "tuning robots": a.tuning_robots,
-                  "tuning": "the table has no tuned constant; the fits, the auto rule and the hard-case rule (best ratio "
-                            "> 0.5) were chosen looking at robots 1-2 only (reported apart)"},
+                  "tuning robots": a.tuning_robots},
+        "tuning": "the table has no tuned constant; the fits, the auto rule and the hard-case rule (best ratio > 0.5) "
+                  "were chosen looking at the tuning robots' walks only (reported apart)",
         "scene_set": f"{a.distance / 1000:.0f} m straight walks from the penalty mark towards the centre at "
                      f"{', '.join(map(str, a.speeds))} mm/s, factory encoder offsets",
         "robots": per_robot, "realism": from_args(a).to_json(),
