@@ -224,3 +224,9 @@ def test_benchmark_report_puts_a_robot_with_bias_below_its_scatter_among_the_har
     assert summary["held-out robots, easy (best ratio <= 0.5)"][1] == "11"
     assert summary["held-out robots, hard (best ratio > 0.5)"][1] == "12"
     assert 0.3 < res["survey_heldout_rms_z"] < 2.0  # same distribution: differences are chance
+
+
+def test_cli_model_without_out_is_a_clear_error(tmp_path, capsys):
+    assert main(["walk", "odometry", "--model", "linear", "--apply-lut", str(tmp_path / "t.json")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--model" in err[0] and "--out" in err[0]

@@ -45,7 +45,7 @@ def register(sub) -> None:
     o.add_argument("--apply-lut", default=None, metavar="FILE",
                    help="apply a correction table to held-out walks of the same robot: heading error before/after, "
                         "and with the cause corrected (true joint offsets; --calibration FILE too if given)")
-    o.add_argument("--model", choices=["auto", "speed", "linear", "constant"], default="auto",
+    o.add_argument("--model", choices=["auto", "speed", "linear", "constant"], default=None,
                    help="with --out: the table's fit over the survey walks: auto (default: the fit with the smallest "
                         "leave-one-out error), speed (the report's mean per speed), linear in speed, constant")
     _common(o)
@@ -177,6 +177,8 @@ def _odometry(args) -> int:
     speeds = args.speeds  # validated by cc.float_list: positive, finite [mm/s]
     if args.out and args.apply_lut:
         raise InputError("--out builds a table, --apply-lut evaluates one: give one of them")
+    if args.model and not args.out:
+        raise InputError("--model chooses the fit of a table being built: it needs --out FILE")
     if args.apply_lut:
         return _odometry_apply(args, speeds)
     if args.out:
@@ -209,7 +211,7 @@ def _odometry_build(args, speeds) -> int:
     survey = survey_walks(speeds, args.runs, args.distance, args.offsets, args.seed, _load(args), args.calibration)
     falls = sum(r["fell"] for rs in survey.values() for r in rs)
     lut = build_lut({v: pairs(rs) for v, rs in survey.items()}, robot=f"simulated NAO, seed {args.seed}",
-                    offsets=args.offsets, model=args.model)
+                    offsets=args.offsets, model=args.model or "auto")
     lut.save(out)
     lines = [f"odometry correction table ({args.runs} survey walks of {args.distance:.0f} mm per speed, robot seed "
              f"{args.seed}, offsets {args.offsets}; {falls} falls; fit {lut.model}) -> {out}",
