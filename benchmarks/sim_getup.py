@@ -5,8 +5,8 @@ seed `--seed` + k: lying pose (heading, +-10 deg roll, +-8 deg pitch, one of thr
 postures, joints +-6 deg), encoder offsets and the realistic profile's physical variation
 (turf friction/compliance, gear friction, battery, sensor noise) all drawn from the seed.
 Success = torso upright (< 25 deg) above 0.27 m within 15 s, then standing for 2 s.
-The key frames were tuned on seeds 1, 101-120 (the rock-back variants on 101-114); the default
-seeds 201.. are held out.
+The key frames were tuned on seeds 1-30, 101-120 (the rock-back variants on 101-114, the back
+motion on 1-12); the default seeds 201.. are held out.
 
 Safe fall: a standing robot pushed over (25 N for 0.3 s, +-15 deg around each direction),
 without and with the fall guard (naokit.motion.fall): fall counted, how long before the torso

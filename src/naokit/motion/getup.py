@@ -103,6 +103,11 @@ def _front(variant: int = 0) -> list[KeyFrame]:
     ] + _stand_frames(0.6)
 
 
+# lying down flat after the tip: (legs back: duration, shoulder pitch, shoulder roll, elbow roll, HipYawPitch,
+# hip roll, hip pitch, knee, ankle pitch, leg stiffness, arm stiffness; lie flat: duration, arm stiffness)
+LIE = (0.6, 30.0, 20.0, -23.0, -65.0, 45.0, 0.0, 0.0, 0.0, 0.8, 0.3, 0.5, 0.3)
+
+
 def _back() -> list[KeyFrame]:
     """From the back: sit up on the arms behind the body, then tip forwards over frog-spread
     legs onto the front (the front get-up follows, see `GetUp`). The arms cannot sit the robot
@@ -110,17 +115,21 @@ def _back() -> list[KeyFrame]:
     first bridge so the arms get under the back, then elbows and hips work together."""
     s = stiffness(1.0, 1.0)
     soft_legs = stiffness(0.94, 1.0)  # the hips must not lift the legs while the arms push
-    tucked = (119, 8.5, -22.5, -88, 0, 0)
+    tucked = (119, 8.48, -22.46, -88, 0, 0)
+    # figures from random searches (see docs/getup-world.md); the motion is sensitive to them
     return [
         KeyFrame(0.4, pose((0, 29), tucked, (0, 0, 27, 90, 0, 0)), s, "bridge"),
-        KeyFrame(0.45, pose((0, 29), tucked, (0, 0, -30, 4, 0, 0)), s, "arms under"),
-        KeyFrame(0.63, pose((0, 29), (116, 8, 90, -32.5, 0, 0), (0, 0, -65.5, 0, -60, 0)), soft_legs, "push up"),
-        KeyFrame(0.47, pose((0, 29), (119, 8, 90, -2, 0, 0), (0, 0, -85, 0, -60, 0)), soft_legs, "sit"),
-        KeyFrame(0.35, pose((0, 29.0), (-40.5, 2.0, 90, -17.0, 0, 0), (-59.5, 19.5, -78.5, 80.5, -9.5, 40.5)), s,
+        KeyFrame(0.45, pose((0, 29), tucked, (0, 0, -30, 4.03, 0, 0)), s, "arms under"),
+        KeyFrame(0.63, pose((0, 29), (115.77, 8, 90, -32.37, 0, 0), (0, 0, -65.34, 0, -60, 0)), soft_legs, "push up"),
+        KeyFrame(0.47, pose((0, 29), (119, 8, 90, -2, 0, 0), (0, 0, -85.09, 0, -60, 0)), soft_legs, "sit"),
+        KeyFrame(0.35, pose((0, 29), (-51.83, 2.17, 90, -2, 0, 0), (-65, 19.98, -78.68, 80.42, -9.49, 40.66)), s,
                  "frog legs"),
-        KeyFrame(1.0, pose((0, -6.0), (-60.0, -2.5, 90, -2.0, 0, 0), (-65.0, 45.0, -75.0, 11.5, -68.0, -2.5)), s,
+        KeyFrame(1.0, pose((0, -6.18), (-60, -15, 90, -23.59, 0, 0), (-65, 45, -83.75, 0, -67.85, -2.72)), s,
                  "tip forwards", pitch_above=math.radians(65.0), max_hold=1.0),
-        KeyFrame(0.8, pose((0, -20), (90, 40, -90, -30, 0, 0), (0, 0, 0, 0, 0, 0)), stiffness(0.8, 0.15), "lie flat"),
+        # legs back first, keeping them spread, arms relaxed (pressed overhead they would lever the body back over)
+        KeyFrame(LIE[0], pose((0, -20), (LIE[1], LIE[2], 90, LIE[3], 0, 0), (LIE[4], LIE[5], LIE[6], LIE[7], LIE[8], 0)),
+                 stiffness(LIE[9], LIE[10]), "legs back"),
+        KeyFrame(LIE[11], pose((0, -20), (90, 40, -90, -30, 0, 0), (0, 0, 0, 0, 0, 0)), stiffness(0.8, LIE[12]), "lie flat"),
     ]
 
 

@@ -10,13 +10,14 @@ realistic``, the physical variation of `naokit.sim.realism` (turf friction and c
 gear friction, battery, sensor noise).
 
 A trial: the robot is dropped 2 cm above the floor in the lying pose and settles softly for
-1 s; then `GetUp` (the side from the IMU, as on the robot; a motion that ends with the robot
-still lying is tried again, 3 motions in all) plays its key frames; afterwards the robot holds
+1 s; then `GetUp` (the side from the IMU, as on the robot; from the back it rolls onto the front
+first; a motion that ends with the robot still lying is tried again, 3 attempts in all) plays
+its key frames; afterwards the robot holds
 walkingStand. Success: the torso is upright (tilt < `UPRIGHT_TILT_DEG`) with the torso origin
 above `UPRIGHT_HEIGHT` within `TIMEOUT_S` of the start, and stays so for `HOLD_S` seconds.
 `time_s` = from the start of the motion until it was upright (the start of the 2 s hold).
-The key frames were tuned on seeds 1 and 101-120 (the rock-back variants on 101-114); benchmarks
-use other seeds (201..).
+The key frames were tuned on seeds 1-30 and 101-120 (the rock-back variants on 101-114, the
+back motion on 1-12); benchmarks use other seeds (201..).
 
 `fall_trial(direction, guarded, seed)`: a standing robot pushed over (25 N for 0.3 s, +-15 deg
 around the direction), with or without the `naokit.motion.fall.FallGuard`; reports whether
