@@ -52,8 +52,8 @@ def lying_side(imu) -> str | None:
 
 
 # sagittal feedback (naokit.motion.keyframes.KeyFrame.balance) while closing the squat and standing up
-# (P [rad/rad], D [rad s/rad]; chosen on tuning seeds 1-30: front 29/30 at the first attempt or after one
-# retry, against 28/30 without it - the failures had been robots falling forwards out of the squat)
+# (P [rad/rad], D [rad s/rad]; chosen on tuning seeds 1-30: front 29/30, against 28/30 without it - the
+# failures had been robots falling forwards out of the squat)
 BALANCE = (0.5, 0.05)
 
 
