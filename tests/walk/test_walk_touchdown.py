@@ -71,7 +71,7 @@ def test_touch_down_now_needs_a_swing_with_time_left():
 def test_frontal_push_survived_with_the_early_touch_down_and_not_without():
     """A 20 N / 0.1 s push on the chest of the MuJoCo NAO walking 300 mm/s (realistic, robot
     seed 301, one of the tuning seeds 301-312), 3.4 s into the walk, with the early touch-down
-    of the walk_push variant (off by default)."""
+    of the walk_push variant (off by default; the default impulse recovery is switched off here)."""
     from naokit.sim.realism import parse, use
     from naokit.walk.engine import WalkingEngine
     from naokit.walk.simio import make_robot
@@ -96,9 +96,13 @@ def test_frontal_push_survived_with_the_early_touch_down_and_not_without():
                     return True, eng.touchdowns
             return False, eng.touchdowns
 
-    on = WalkParams()
+    # the engine before the impulse recovery (naokit.walk.push_recovery, default since), with
+    # and without this variant
+    off = WalkParams()
+    off.balance.impulseRecovery = False
+    on = off.copy()
     on.balance.earlyTouchdownAccel = EARLY_TOUCHDOWN_ACCEL
     fell, touchdowns = walk(on, push=True)
     assert not fell and touchdowns == 1
-    assert walk(WalkParams(), push=True) == (True, 0)  # the default engine (off) falls
+    assert walk(off, push=True) == (True, 0)  # without it (and without the impulse recovery) it falls
     assert walk(on, push=False, speed=0.35) == (False, 0)  # no touch-down when undisturbed

@@ -4,9 +4,10 @@
 
 - `falls`: forward 50..300 mm/s, 100 mm/s sideways, 60 deg/s turning; N runs of T s each;
   falls and achieved speed (steady state, ground truth) against the request.
-- `push`: lateral 20 N / 0.1 s pushes at random gait phases, from the left and the right:
-  the default engine (swing-foot tilt compensation + capture-point step adjustment), tilt
-  compensation alone, and (the reference, same seeds) the ankle gyro feedback only.
+- `push`: 20 N / 0.1 s pushes at random gait phases, from the right, left, behind and front:
+  the default engine (impulse recovery + swing-foot tilt compensation + capture-point step
+  adjustment), the previous default (without the impulse recovery), and (the reference, same
+  seeds) the ankle gyro feedback only.
 - `deviation`: straight walks with zero and with factory encoder offsets (report 4.3.6).
 - `odometry`: odometry error after 3 m straight, zero and factory offsets.
 - `compute`: the engine's computation per control cycle (thread CPU time) as a fraction
@@ -120,19 +121,17 @@ def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1,
     rng = np.random.default_rng(seed)
     plan = [(3.0 + float(rng.uniform(0.0, 0.5)), dirs[i % len(dirs)], seed * 1000 + i) for i in range(trials)]
     rows = []
-    variants = (("tilt compensation + step adjustment (default)", True, True, False),
-                ("default + early touch-down (earlyTouchdownAccel = 3)", True, True, True),
-                ("tilt compensation only", True, False, False),
+    variants = (("impulse recovery + tilt compensation + step adjustment (default)", True, True, True),
+                ("tilt compensation + step adjustment (previous default)", True, True, False),
                 ("ankle gyro feedback only (reference)", False, False, False))
     from naokit.executor import Job
 
     table = []
-    for label, tilt_comp, step_adj, early in variants:
+    for label, tilt_comp, step_adj, impulse in variants:
         p = WalkParams()
         p.balance.stepAdjustment = step_adj
         p.balance.swingTiltCompensation = tilt_comp
-        if early:
-            p.balance.earlyTouchdownAccel = EARLY_TOUCHDOWN_ACCEL
+        p.balance.impulseRecovery = impulse
         jobs = [Job(f"{label}/{k}", _push_trial, (speed, t, p, force_n, duration_s, d[1], s), seed=s)
                 for k, (t, d, s) in enumerate(plan)]
         results = _sweep(jobs, executor, "push trial")

@@ -18,6 +18,11 @@ or a real-robot adapter) in its fixed control cycle `robot.dt`:
    (`balance.earlyTouchdownAccel`): step timing on a frontal push - a backward torso
    acceleration (accelerometer against its running mean) beyond the threshold early in a swing
    puts the swing foot down where it is (`Gait.touch_down_now`), then a few backward steps;
+   (d) `balance.impulseRecovery` (default on, `naokit.walk.push_recovery`): a push against the
+   walking direction, measured by the accelerometer as a velocity change, enters the planned
+   CoM state and the walked speed; the swing foot is put down early, the next steps go to the
+   capture point of the measured CoM (behind the stance foot if need be) and the next lift-off
+   waits while the capture point is behind the new stance sole;
 4. the gait (`naokit.walk.gait`) gives the CoM, torso yaw and both sole poses in the plan
    frame; the torso is placed so the whole-body CoM (constant offset in the torso frame,
    from the nominal stance) is at the planned CoM at height `gait.comHeight`;
@@ -49,6 +54,7 @@ from naokit.walk.footsteps import LEFT, RIGHT, Footstep, Pose2D, SpeedRequest
 from naokit.walk.gait import UNLIMITED_DOUBLE_SUPPORT, Gait, GaitFrame
 from naokit.walk.odometry import Odometry, _rot_xy
 from naokit.walk.params import WalkParams
+from naokit.walk.push_recovery import ImpulseDetector, capture_step, omega
 
 FALL_TILT = math.radians(50.0)  # torso roll or pitch beyond this = fallen
 TILT_MEAN_TIME = 2.0  # [s] running mean of the torso tilt (step adjustment)
@@ -106,6 +112,15 @@ class WalkingEngine:
         self.touchdowns = 0  # early touch-downs (step timing, push recovery)
         self._touchdown_step = -10
         self._adjusted_step = -1
+        b = self.params.balance
+        self.impulse = ImpulseDetector(b.impulseAccel, b.impulseAccelEnd, min_dv=b.impulseMinDv)
+        self._impulse_step = -10  # steps_taken at the last impulse recovery
+        self._lag_mean: float | None = None  # running mean of measured - planned CoM along the heading [m]
+        self._com_meas = np.zeros(2)  # CoM from the measured joints and IMU, plan frame [m]
+        self._vel_meas = np.zeros(2)  # its velocity over the stance foot (low-passed) [m/s]
+        self._rel_prev = None
+        self._delayed = 0.0  # lift-off delay in the current double support [s]
+        self._delay_step = -1
         self._stiffness = self._stiffness_vector()
         self._lo, self._hi = self.desc.limits()
         self.nominal = self._nominal_stance()
@@ -260,6 +275,8 @@ class WalkingEngine:
         self._tilt_mean += (self.dt / TILT_MEAN_TIME) * (tilt - self._tilt_mean)
         support = self._support_for_odometry(frame, self.robot.fsr())
         self.odometry.update(q_meas, imu.angle_x, imu.angle_y, support)
+        if p.balance.impulseRecovery:
+            self._impulse_recovery(frame, q_meas, imu)
         if p.balance.stepAdjustment:
             self._step_adjustment(frame, q_meas, imu)
 
@@ -320,6 +337,88 @@ class WalkingEngine:
             self._last_support = RIGHT
         return self._last_support
 
+    def _impulse_recovery(self, frame: GaitFrame, q_meas: np.ndarray, imu) -> None:
+        """Impulse push recovery (see `naokit.walk.push_recovery`): the push's velocity change
+        along the heading enters the planned CoM and the walked speed, the planned CoM moves to
+        the measured one (less the walk's usual tracking lag); the swing foot (in double
+        support: the next step) goes to the capture point at its touch-down."""
+        g = self.gait
+        u = np.array([math.cos(frame.torso_yaw), math.sin(frame.torso_yaw)])
+        if frame.support is not None:
+            side = frame.support
+        elif frame.phase.startswith("doubleSupport"):
+            side = RIGHT if frame.phase.endswith("Right") else LEFT
+        else:
+            side = self._last_support
+        r = _rot_xy(imu.angle_x, imu.angle_y)
+        rel = (r @ (com_in_torso(q_meas, self.desc) - pose_sole_to_torso(side, q_meas, self.desc)[:3, 3]))[:2]
+        c, s = math.cos(frame.torso_yaw), math.sin(frame.torso_yaw)
+        rel_plan = np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1]])
+        self._com_meas = frame.feet[side][:2] + rel_plan
+        if self._rel_prev is not None and self._rel_prev[0] == side:  # CoM velocity over the stance foot
+            k = min(1.0, self.dt / max(self.params.balance.accelFilterTime, 1e-6))
+            self._vel_meas += k * ((rel_plan - self._rel_prev[1]) / self.dt - self._vel_meas)
+        self._rel_prev = (side, rel_plan)
+        lag = float(u @ (self._com_meas - g.controller.com))
+        b = self.params.balance
+        acc = float(self._acc_dev[0]) if g.speed.vx <= b.impulseMaxSpeed else 0.0
+        dv = self.impulse.update(acc, self.dt)
+        recovering = self.impulse.pushes > 0 and g.steps_taken <= self._impulse_step + b.captureSteps
+        if dv == 0.0 and not recovering:
+            if self._lag_mean is None:
+                self._lag_mean = lag
+            else:
+                self._lag_mean += (self.dt / TILT_MEAN_TIME) * (lag - self._lag_mean)
+            return
+        if dv != 0.0:
+            g.add_com_velocity(u * dv)
+            if dv < 0:
+                g.reduce_speed(dv)
+            self._impulse_step = g.steps_taken
+            if (b.impulseTouchdown and frame.support is not None and frame.swing_fraction <= b.earlyTouchdownUntil
+                    and g.steps_taken > self._touchdown_step + 2 and g.touch_down_now(b.earlyTouchdownTime, 0.0)):
+                self.touchdowns += 1  # then closing steps (the capture steps place them)
+                self._touchdown_step = g.steps_taken
+        elif b.captureFollow:  # after the push, for `captureSteps` steps: the plan's velocity is the measured one
+            g.add_com_velocity(u * float(u @ (self._vel_meas - g.controller.com_vel)))
+        g.hold_speed()
+        if dv != 0.0 or b.captureFollow:  # the plan's CoM is the measured one (less the usual lag)
+            g.controller.shift(u * (lag - (self._lag_mean or 0.0)))
+        self._place_capture_step(u)
+
+    def _place_capture_step(self, u: np.ndarray) -> None:
+        g, p = self.gait, self.params
+        b = p.balance
+        if not g.steps or g._start is not None:
+            return
+        w = omega(p.gait.comHeight)
+        xi = float(u @ (self._com_meas + (self._vel_meas if b.captureMeasuredVelocity else g.controller.com_vel) / w))
+        if self._delay_step != g.steps_taken:
+            self._delay_step, self._delayed = g.steps_taken, 0.0
+        tstep = p.report.stepDuration
+        length = g.speed.vx * tstep * p.gait.strideScaleX
+        cur = g.steps[0]
+        if cur.t_lift <= g.t < cur.t_touch - b.captureMinRemaining and cur.abort is None:
+            step, stance, redirect = cur, cur.support, True
+        elif g.t >= cur.t_touch and len(g.steps) > 1:
+            step, stance, redirect = g.steps[1], cur.target, False
+            behind = float(u @ np.array([stance.x, stance.y])) + p.report.xOffset - b.captureZmpBack - xi
+            if behind > 0 and self._delayed < b.captureMaxDelay:  # the capture point is behind the new
+                g.delay_lift_off(self.dt)  # stance sole: stay in double support (the rear foot holds it)
+                self._delayed += self.dt
+                return
+        else:
+            return
+        stance_zmp = float(u @ np.array([stance.x, stance.y])) + p.report.xOffset
+        x = capture_step(xi, stance_zmp, step.t_touch - g.t, w, length, tstep, -b.captureStepMaxBack,
+                         b.captureStepMaxX, b.captureZmpBack, b.captureZmpFront) - p.report.xOffset
+        along = float(u @ np.array([step.target.x, step.target.y]))
+        tgt = Pose2D(step.target.x + u[0] * (x - along), step.target.y + u[1] * (x - along), step.target.theta)
+        if redirect:
+            g.redirect_swing(tgt, b.captureMinRemaining)
+        else:
+            g.override_next_step(tgt)
+
     def _step_adjustment(self, frame: GaitFrame, q_meas: np.ndarray, imu) -> None:
         """Capture-point step adjustment.
 
@@ -359,6 +458,10 @@ class WalkingEngine:
         forward = abs(e_body[0]) > 2.0 * p.balance.captureThreshold
         if not (lateral or forward):
             return
+        if g.steps_taken <= self._impulse_step + 2:  # the impulse recovery has placed the steps
+            forward = False
+            if not lateral:
+                return
         mask = np.array([1.0 if forward else 0.0, 1.0 if lateral else 0.0])
         c, s = math.cos(frame.torso_yaw), math.sin(frame.torso_yaw)
 

@@ -95,6 +95,7 @@ class PlannedStep:
     shift: tuple[float, float] = (0.0, 0.0)  # push-recovery change of the target [m], included in `target`
     shift_from: float = 0.0  # single-support fraction at which the change was made
     abort: tuple | None = None  # early touch-down: (time, swing foot (x, y, z, yaw) then)
+    redirect: tuple | None = None  # capture step: (single-support fraction, swing foot (x, y) then)
 
 
 @dataclass
@@ -151,11 +152,14 @@ class Gait:
         self._dirty = True
         self._open_ended = False
         self._pending_shift = np.zeros(2)
+        self._next_override: Pose2D | None = None  # capture step for the next step (push recovery)
+        self._no_accel_step = -1  # steps_taken during which a recovery holds the walked speed
         self._spare = max(1, int(round(params.report.stepDuration / dt)))  # samples beyond the horizon
         hp = params.report.heightPolygon
         self._height = PchipInterpolator([0.0, 1 / 6, 2 / 6, 3 / 6, 4 / 6, 5 / 6, 1.0], [0.0, *hp, 0.0])
         self.steps_taken = 0
         self._hold = 0  # steps still to be closing steps (after an early touch-down)
+        self._back_speed = 0.0  # ... or backward steps at this speed [m/s]
 
     # ---- requests -------------------------------------------------------------------------
     def set_speed(self, vx: float, vy: float, vtheta: float) -> SpeedRequest:
@@ -271,13 +275,14 @@ class Gait:
         while t < horizon_end and len(out) < 64:
             if hold > 0 and not queue and (not self.request.is_zero() or not speed.is_zero()):
                 hold -= 1  # after an early touch-down: step back (or close the feet) before walking on
-                back = SpeedState(vx=-p.balance.earlyTouchdownBackSpeed)
+                back = SpeedState(vx=-self._back_speed)
                 fs = next_step_from_speed(swing, feet, back, p) if back.vx < 0 else closing_step(swing, feet, p)
                 speed = SpeedState()  # then re-accelerate from standing
             elif queue:  # alternation was checked by `enqueue`
                 fs = queue.pop(0)
             elif not self.request.is_zero() or not speed.is_zero():
-                speed = speed.toward(self.request, tstep, p)
+                if out or self._no_accel_step < self.steps_taken:  # a recovery holds the next step's speed
+                    speed = speed.toward(self.request, tstep, p)
                 fs = next_step_from_speed(swing, feet, speed, p)
             elif not self._feet_together(feet) and stop_budget > 0:
                 fs = closing_step(swing, feet, p)
@@ -285,7 +290,9 @@ class Gait:
             else:
                 self._open_ended = False
                 break
-            if not out and np.any(self._pending_shift):
+            if not out and self._next_override is not None and fs.side == swing:
+                fs = Footstep(fs.side, self._next_override)
+            elif not out and np.any(self._pending_shift):
                 shifted = Footstep(fs.side, Pose2D(fs.pose.x + self._pending_shift[0],
                                                    fs.pose.y + self._pending_shift[1], fs.pose.theta))
                 if check_footstep(shifted, feet[other(swing)], p) is None:
@@ -403,17 +410,18 @@ class Gait:
         """The current step's single support starts: commit it (speed, queue)."""
         cur = self.steps[0]
         self._pending_shift = np.zeros(2)
+        self._next_override = None
         p = self.params
         if self._hold > 0 and not self.queue:
             self._hold -= 1
             self.speed = SpeedState()
         elif self.queue and self.queue[0].side == cur.swing and self.queue[0].pose == cur.target:
             self.queue.pop(0)
-        elif not self.request.is_zero() or not self.speed.is_zero():
+        elif (not self.request.is_zero() or not self.speed.is_zero()) and self._no_accel_step < self.steps_taken - 1:
             self.speed = self.speed.toward(self.request, p.report.stepDuration, p)
         self._dirty = True
 
-    def touch_down_now(self, duration: float) -> bool:
+    def touch_down_now(self, duration: float, back_speed: float | None = None) -> bool:
         """Push recovery by step timing: the swing foot goes straight down where it is now and
         lands `duration` [s] later; the walked speed drops to zero (it re-accelerates to the
         request) and the following steps are re-planned from the new feet. False if no swing."""
@@ -430,9 +438,71 @@ class Gait:
         cur.t_end = cur.t_touch + ds
         self.speed = SpeedState()
         self._hold = self.params.balance.earlyTouchdownHoldSteps
+        self._back_speed = self.params.balance.earlyTouchdownBackSpeed if back_speed is None else back_speed
         self._pending_shift = np.zeros(2)
         self._dirty = True
         return True
+
+    def redirect_swing(self, target: Pose2D, min_remaining: float) -> bool:
+        """Push recovery (capture step): the swing foot goes from where it is now to `target`
+        (plan frame) over the rest of its swing; later calls in the same swing move only the
+        target (call it every cycle with small changes). False (nothing changed) in double support or with less than `min_remaining` [s]
+        of swing left."""
+        if not self.steps or self._start is not None:
+            return False
+        cur = self.steps[0]
+        if cur.abort is not None or not (cur.t_lift <= self.t < cur.t_touch - min_remaining):
+            return False
+        if cur.redirect is None:  # later calls in the same swing only move the target (small changes)
+            now = self._frame(np.zeros(2))
+            foot = now.feet[cur.swing]
+            cur.redirect = (now.swing_fraction, (float(foot[0]), float(foot[1])))
+        cur.target, cur.shift = Pose2D(float(target.x), float(target.y), cur.target.theta), (0.0, 0.0)
+        self._dirty = True
+        return True
+
+    def override_next_step(self, target: Pose2D) -> bool:
+        """Push recovery (capture step) in double support: the next step (the one after the
+        current) goes to `target` (plan frame) instead of its planned place; following steps are
+        planned from there. False if there is no next step."""
+        if len(self.steps) < 2 or self._start is not None:
+            return False
+        self._next_override = Pose2D(float(target.x), float(target.y), self.steps[1].target.theta)
+        self._dirty = True
+        return True
+
+    def add_com_velocity(self, dv: np.ndarray) -> None:
+        """Push recovery: a measured velocity change of the body (plan frame) [m/s] enters the
+        planned CoM state, so the plan continues from the pushed body."""
+        self.controller.state[1] += np.asarray(dv, dtype=float)[:2]
+        self._dirty = True
+
+    def reduce_speed(self, dvx: float) -> None:
+        """Push recovery: the walked forward speed drops by |dvx| (not below zero); it ramps
+        back up to the request at `limits.maxAccX`."""
+        if self.speed.vx > 0:
+            self.speed = SpeedState(max(0.0, self.speed.vx - abs(dvx)), self.speed.vy, self.speed.vtheta)
+            self._dirty = True
+
+    def delay_lift_off(self, delay: float) -> bool:
+        """Push recovery (step timing): in double support, the next lift-off (and every later
+        step) comes `delay` [s] later; the ZMP reference moves onto the new stance foot that much
+        more slowly. False outside double support."""
+        if not self.steps or self._start is not None or self.t < self.steps[0].t_touch:
+            return False
+        cur = self.steps[0]
+        cur.t_end += delay
+        for s in self.steps[1:]:
+            s.t_lift += delay
+            s.t_touch += delay
+            s.t_end += delay
+        self._dirty = True
+        return True
+
+    def hold_speed(self) -> None:
+        """Push recovery: the next step does not accelerate towards the request (called every
+        cycle of a recovery)."""
+        self._no_accel_step = self.steps_taken
 
     def adjust_steps(self, delta: np.ndarray) -> np.ndarray:
         """Push recovery: move footsteps by `delta` (2,) [m] (plan frame), clipped to
@@ -527,6 +597,15 @@ class Gait:
                                      zmp_now, wrap(yr + wrap(yl - yr) / 2.0), feet3, frac)
                 h = float(smoothstep5((frac - p.gait.swingStart) / max(1e-6, p.gait.swingEnd - p.gait.swingStart)))
                 dth = wrap(s.target.theta - s.start.theta)
+                if s.redirect is not None:  # capture step: from where the foot was to the new target
+                    f0, (rx, ry) = s.redirect
+                    g3 = float(smoothstep5((frac - f0) / max(1e-6, 1.0 - f0)))
+                    feet3[s.swing] = np.array([rx + g3 * (s.target.x - rx), ry + g3 * (s.target.y - ry),
+                                               p.gait.stepHeight * float(self._height(frac)),
+                                               wrap(s.start.theta + h * dth)])
+                    yl, yr = feet3[LEFT][3], feet3[RIGHT][3]
+                    return GaitFrame(self.t, phase, support, self.controller.com, self.controller.com_vel,
+                                     zmp_now, wrap(yr + wrap(yl - yr) / 2.0), feet3, frac)
                 # a target changed mid-swing blends in smoothly from where the foot was
                 g2 = float(smoothstep5((frac - s.shift_from) / max(1e-6, 1.0 - s.shift_from)))
                 tx, ty = s.target.x - s.shift[0], s.target.y - s.shift[1]

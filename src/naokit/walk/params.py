@@ -120,6 +120,25 @@ class BalanceParams:
     earlyTouchdownHoldSteps: int = 3  # steps after it before walking on: backward at
     earlyTouchdownBackSpeed: float = 0.15  # ... this speed [m/s] (0: closing steps)
     accelFilterTime: float = 0.03  # low-pass of the acceleration for it [s]
+    # impulse push recovery (naokit.walk.push_recovery): a push's velocity change, measured by the
+    # accelerometer, enters the planned CoM state and the walked speed, and the swing foot (or the
+    # next step) goes to the LIPM capture point at its touch-down
+    impulseRecovery: bool = True
+    impulseAccel: float = 2.5  # |forward acceleration| against its mean that starts a push [m/s^2]
+    impulseAccelEnd: float = 1.0  # ... and below which the push has ended [m/s^2]
+    impulseMaxSpeed: float = 0.36  # only while walking at most this fast [m/s] (faster, the gait's own
+    # decelerations reach 3-5 m/s^2: 12 false pushes in 12 s at 400 mm/s, tuning seeds 2100-2103)
+    impulseMinDv: float = 0.15  # a push is acted on once its velocity change exceeds this [m/s]
+    captureStepMaxX: float = 0.10  # capture step: at most this far ahead of the stance foot [m]
+    captureStepMaxBack: float = 0.08  # ... and this far behind it (beyond limits.maxStepXBack) [m]
+    captureMinRemaining: float = 0.04  # redirect a swing only with this much of it left [s]
+    captureSteps: int = 2  # steps after a push that hold the walked speed and place capture steps
+    impulseTouchdown: bool = True  # a push early in a swing puts the swing foot down at once (Gait.touch_down_now)
+    captureMaxDelay: float = 0.3  # longest lift-off delay while the capture point is behind the new stance sole [s]
+    captureMeasuredVelocity: bool = True  # capture point from the measured CoM velocity (else the plan's)
+    captureFollow: bool = False  # ... and set the planned CoM state to the measured one every cycle
+    captureZmpBack: float = 0.04  # the stance sole holds the ZMP up to this far behind its ankle [m]
+    captureZmpFront: float = 0.07  # ... and this far ahead (NAO sole: heel ~5 cm, toe ~10 cm) [m]
 
 
 @dataclass
