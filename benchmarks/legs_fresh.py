@@ -13,7 +13,8 @@ with the knees bent 60 deg, `naokit.calibrate.run.second_posture`) in four varia
   model or from a reference robot as varied (battery, motor temperatures, gear play) as the
   calibrated one.
 
-`soft` + `robot` is the day before this benchmark; `rigid` + `model` the day's default now.
+`soft` + `robot` is the day's default (before and after this benchmark); `rigid` + `model` fixed the
+tuning robot but not the fresh ones.
 `--realism-off SOURCE ...` switches realism sources off (how the tuning seed was diagnosed).
 Errors against the injected encoder offsets over ALL 11 leg motors, and along each leg's
 knee-bend pattern (hip -a, knee +2a, ankle -a; unit length), split into the two legs' common
@@ -34,10 +35,10 @@ from naokit import cli_common as cc
 from naokit.benchmark import run_script
 from naokit.executor import Job, add_executor_options, executor_from_args, run_jobs
 
-VARIANTS = {"soft/robot": "soft clamp, reference robot (the day before)",
+VARIANTS = {"soft/robot": "soft clamp, reference robot (the day's default)",
             "soft/model": "soft clamp, model reference",
             "rigid/robot": "rigid clamp, reference robot",
-            "rigid/model": "rigid clamp, model reference (the day's default)"}
+            "rigid/model": "rigid clamp, model reference (the fix tried on seed 24)"}
 TARGET_DEG = 0.25
 KNEE_DEG = 60.0
 
@@ -57,6 +58,7 @@ def one_robot(seed: int, realism: str, variants: list[str], off: list[str] | Non
     from naokit.calibrate.config import load_config
     from naokit.calibrate.run import calibrate_sim, second_posture
     from naokit.day.robots import SimDayRobot
+    from naokit.errors import SafetyStop
     from naokit.sim.realism import parse, use
 
     with use(parse(realism, off)):
@@ -68,8 +70,12 @@ def one_robot(seed: int, realism: str, variants: list[str], off: list[str] | Non
         for v in variants:
             clamp, reference = v.split("/")
             t0 = time.process_time()
-            r = second_posture(faults, seed, dict(first.estimated), load_config(), math.radians(KNEE_DEG),
-                               clamp=clamp, reference=reference)
+            try:
+                r = second_posture(faults, seed, dict(first.estimated), load_config(), math.radians(KNEE_DEG),
+                                   clamp=clamp, reference=reference)
+            except SafetyStop as exc:  # the procedure refused (e.g. unloaded soles): a hard case, on record
+                rows[v] = {"safety_stop": str(exc), "cpu_s": time.process_time() - t0}
+                continue
             rows[v] = {**_errors(r.offsets, first.true), "sim_s": first.sim_seconds + r.sim_seconds,
                        "cpu_s": rows["straight"]["cpu_s"] + time.process_time() - t0}
     return {"seed": seed, "realism": parse(realism, off).label(), "true_deg": {j: math.degrees(v) for j, v in first.true.items()},
@@ -86,6 +92,12 @@ def options(ap) -> None:
     ap.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=list(VARIANTS), help="(default: all)")
     ap.add_argument("--jobs", type=cc.positive_int(2), default=None, help="same as --workers (at most 2)")
     add_executor_options(ap)
+
+
+def _cell(g: dict) -> str:
+    if "safety_stop" in g:
+        return "stopped: " + g["safety_stop"].split(" - ")[0]
+    return f"{g['rms_all_deg']:.3f}" + (" *" if g["rms_all_deg"] > TARGET_DEG else "")
 
 
 def _rms(v) -> float:
@@ -114,12 +126,16 @@ def run(a, progress) -> dict:
     names = {"straight": "straight template only", **{v: VARIANTS[v] for v in a.variants}}
     rows = []
     for v, label in names.items():
-        got = [r["variants"][v] for r in done]
+        every = [r["variants"][v] for r in done]
+        got = [g for g in every if "safety_stop" not in g]
         if not got:
+            rows.append([label, 0, None, None, f"0 of {len(every)} ({len(every)} stopped)", None, None, None])
             continue
         ok = sum(1 for g in got if g["rms_all_deg"] <= TARGET_DEG)
+        stops = len(every) - len(got)
         rows.append([label, len(got), _rms([g["rms_all_deg"] for g in got]),
-                     round(max(g["rms_all_deg"] for g in got), 3), f"{ok} of {len(got)}",
+                     round(max(g["rms_all_deg"] for g in got), 3),
+                     f"{ok} of {len(every)}" + (f" ({stops} stopped)" if stops else ""),
                      _rms([g["knee_bend_common_deg"] for g in got]), _rms([g["knee_bend_opposite_deg"] for g in got]),
                      round(float(np.mean([g["sim_s"] for g in got])), 0)])
     summary = {"name": "variants",
@@ -131,11 +147,9 @@ def run(a, progress) -> dict:
                            "knee-bend error, legs opposite [deg]", "robot seconds"],
                "rows": rows}
     per = {"name": "robots",
-           "title": "per robot: RMS error over all 11 [deg] (hard cases: above the target, marked *)",
+           "title": "per robot: RMS error over all 11 [deg] (hard cases: above the target, marked *, or stopped)",
            "columns": ["robot seed", *names.values()],
-           "rows": [[r["seed"], *(f"{r['variants'][v]['rms_all_deg']:.3f}"
-                                  + (" *" if r["variants"][v]["rms_all_deg"] > TARGET_DEG else "")
-                                  for v in names)] for r in done]}
+           "rows": [[r["seed"], *(_cell(r["variants"][v]) for v in names)] for r in done]}
     return {"seeds": seeds, "scene_set": "the day's simulated robots (factory encoder offsets N(0, 1 deg)), "
                                          "torso-clamped templates straight and with the knees bent",
             "tuning_seeds": [24], "realism": label, "robots": done, "failures": sweep.failures,

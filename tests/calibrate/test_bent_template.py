@@ -106,14 +106,16 @@ def test_the_rigid_clamp_strains_the_chain_along_both_legs_common_knee_bend():
     """Truth: the same knee-bend error injected in both legs. A perfectly rigid template would
     answer with the servos' full torque kp x offset (position servo: torque = kp x position
     error); MuJoCo's default weld softness lets the clamped chain yield to about a tenth of that,
-    the rigid clamp (CLAMP_SOLIMP, the default) holds it at least twice as well."""
+    the rigid clamp (CLAMP_SOLIMP, an option) holds it at least twice as well."""
     from naokit.sim.model import ModelParams
 
     a = math.radians(0.5)
     p = bent_posture(KNEE)
     full = ModelParams().kp_leg * a * math.sqrt(12.0)  # |kp x offset| over the 6 pitch joints
     resp = {}
-    for clamp, kw in (("rigid", {}), ("soft", {"solimp": None})):
+    from naokit.sim.bent_template import CLAMP_SOLIMP
+
+    for clamp, kw in (("rigid", {"solimp": CLAMP_SOLIMP}), ("soft", {})):
         d = _leg_torques(bent_template_robot(_common_knee_bend(a), 0, KNEE, **kw), p) - \
             _leg_torques(bent_template_robot(Faults.none(), 0, KNEE, **kw), p)
         resp[clamp] = float(np.linalg.norm(d)) / full

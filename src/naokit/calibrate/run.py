@@ -106,8 +106,7 @@ def expected_currents(fixture: str, config: CalibrationConfig, seed: int = 1000)
     On a real robot this is the same model prediction - the digital twin's expectation."""
     from naokit.sim import Faults
 
-    ref = Template(make_template_robot(Faults.none(), seed, fixture, realism=model_prediction()),
-                   template_posture().angles, config)
+    ref = Template(make_template_robot(Faults.none(), seed, fixture), template_posture().angles, config)
     ref.apply({})
     ref.hold(1.0)
     return ref.mean_currents(2.0)
@@ -190,15 +189,16 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
 
 def second_posture(faults, seed: int, start: dict[str, float], config: CalibrationConfig, knee: float,
                    state_file: Path | None = None, resume: bool = False, progress: ProgressFn | None = None,
-                   clamp: str = "rigid", reference: str = "model", realism=None):
+                   clamp: str = "soft", reference: str = "robot", realism=None):
     """The current method on `SECOND_ORDER` in the bent-knee template, from `start`.
 
-    `clamp`: "rigid" (default) = the template's three clamps as stiff as a metal template
-    (`naokit.sim.bent_template.CLAMP_SOLIMP`), "soft" = MuJoCo's default weld softness (the
-    first version: the clamped chain yields along the two legs' common knee-bend pattern).
-    `reference`: the expected currents from the nominal robot model ("model", default) or from a
-    reference robot as varied as the calibrated one ("robot", the first version). `realism`: the
-    calibrated robot's (default: the running command's)."""
+    `clamp`: "soft" (default) = MuJoCo's default weld softness (the clamped chain yields along the
+    two legs' common knee-bend pattern), "rigid" = the clamps as stiff as a metal template
+    (`naokit.sim.bent_template.CLAMP_SOLIMP`). `reference`: the expected currents from a reference
+    robot as varied as the calibrated one ("robot", default) or from the nominal robot model
+    ("model"). rigid + model fixed the tuning robot (seed 24) but failed on fresh robots 25-28
+    (benchmarks/legs_fresh.py: unloaded soles stopped the sweep, larger errors), so the defaults
+    stay. `realism`: the calibrated robot's (default: the running command's)."""
     from dataclasses import replace
 
     from naokit.sim import Faults

@@ -192,8 +192,8 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
     rest = sum(v * v for v in err.values()) - sum(v * v for v in knee_bend.values())
     rms_rest = math.sqrt(max(rest, 0.0) / len(LEG_MOTORS))
     numbers = {"method": LEGS_METHOD, "fixture": LEGS_FIXTURE, "init": LEGS_INIT,
-               "second_posture_knee_deg": LEGS_SECOND_KNEE_DEG, "second_posture_clamp": "rigid",
-               "expected_currents": "nominal robot model",
+               "second_posture_knee_deg": LEGS_SECOND_KNEE_DEG, "second_posture_clamp": "soft",
+               "expected_currents": "reference robot",
                "knee_bend_common_error_deg": (knee_bend["L"] + knee_bend["R"]) / math.sqrt(2.0),
                "knee_bend_opposite_error_deg": (knee_bend["L"] - knee_bend["R"]) / math.sqrt(2.0),
                "rms_all_deg": res.rms_all_deg, "factory_rms_all_deg": factory_all,

@@ -25,7 +25,9 @@ from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
 DEFAULT_KNEE = math.radians(40.0)
 WELDS = ("template_left", "template_right", "template_torso")
 # MuJoCo solimp (dmin, dmax, width) of the three clamps. MuJoCo's default (0.9, 0.95, 0.001)
-# lets the clamped chain yield under the servos' own forces; a metal template does not.
+# lets the clamped chain yield under the servos' own forces; a metal template does not. Not the
+# default (`solimp=None` keeps MuJoCo's): with rigid clamps a sole can lose its floor contact
+# (benchmarks/legs_fresh.py, clamp "rigid").
 CLAMP_SOLIMP = (0.99, 0.999, 0.001)
 
 
@@ -54,7 +56,7 @@ def _qpos_address(m, joint: str) -> int:
     return int(m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, joint)])
 
 
-def bent_template_robot(faults, seed: int, knee: float = DEFAULT_KNEE, solimp=CLAMP_SOLIMP, **kw):
+def bent_template_robot(faults, seed: int, knee: float = DEFAULT_KNEE, solimp=None, **kw):
     """A `SimRobot` clamped (feet and torso) in the bent-knee template (module docstring)."""
     from naokit.sim import SimRobot
 
