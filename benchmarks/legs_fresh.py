@@ -125,15 +125,15 @@ def run(a, progress) -> dict:
     seeds = [r["seed"] for r in done]
     names = {"straight": "straight template only", **{v: VARIANTS[v] for v in a.variants}}
     rows = []
-    for v, label in names.items():
+    for v, name in names.items():
         every = [r["variants"][v] for r in done]
         got = [g for g in every if "safety_stop" not in g]
         if not got:
-            rows.append([label, 0, None, None, f"0 of {len(every)} ({len(every)} stopped)", None, None, None])
+            rows.append([name, 0, None, None, f"0 of {len(every)} ({len(every)} stopped)", None, None, None])
             continue
         ok = sum(1 for g in got if g["rms_all_deg"] <= TARGET_DEG)
         stops = len(every) - len(got)
-        rows.append([label, len(got), _rms([g["rms_all_deg"] for g in got]),
+        rows.append([name, len(got), _rms([g["rms_all_deg"] for g in got]),
                      round(max(g["rms_all_deg"] for g in got), 3),
                      f"{ok} of {len(every)}" + (f" ({stops} stopped)" if stops else ""),
                      _rms([g["knee_bend_common_deg"] for g in got]), _rms([g["knee_bend_opposite_deg"] for g in got]),
