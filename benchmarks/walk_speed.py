@@ -50,7 +50,8 @@ def run(runs: int, seconds: float, fastest_runs: int, seed: int, progress=None, 
              round(fw[0]["ideal_time_s"], 2) if fw else None]
     return {
         "benchmark": "walk_speed",
-        "seeds": {"falls": f"1000*{seed}+0..{runs - 1}", "fastest": f"5000*{seed}+0..{fastest_runs - 1}",
+        "seeds": {**({"falls": f"{1000 * seed}..{1000 * seed + runs - 1}"} if runs else {}),
+                  "fastest": f"{5000 * seed}..{5000 * seed + fastest_runs - 1}",
                   "tuning (excluded)": "201-204, 301-308, 2000-2009"},
         "scene_set": "straight request walks from (-5, 3) (clear of the goal posts) on the simulator field; "
                      "Fastest Walk across hsl2026-small at x = -2 m",

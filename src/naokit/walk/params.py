@@ -126,8 +126,10 @@ class BalanceParams:
     impulseRecovery: bool = True
     impulseAccel: float = 2.5  # |forward acceleration| against its mean that starts a push [m/s^2]
     impulseAccelEnd: float = 1.0  # ... and below which the push has ended [m/s^2]
-    impulseMaxSpeed: float = 0.36  # only while walking at most this fast [m/s] (faster, the gait's own
-    # decelerations reach 3-5 m/s^2: 12 false pushes in 12 s at 400 mm/s, tuning seeds 2100-2103)
+    impulseMaxSpeed: float = 0.31  # only while walking at most this fast [m/s] (faster, the gait's own
+    # decelerations reach 3-5 m/s^2: 12 false pushes in 12 s at 400 mm/s, tuning seeds 2100-2103; at
+    # 0.36 a false push felled 1 of the 20 walk_falls runs at 350 mm/s (seed 1000), at 0.31 those 20
+    # runs walk exactly as with the recovery off, and the 300 mm/s push trials are unchanged)
     impulseMinDv: float = 0.15  # a push is acted on once its velocity change exceeds this [m/s]
     captureStepMaxX: float = 0.10  # capture step: at most this far ahead of the stance foot [m]
     captureStepMaxBack: float = 0.08  # ... and this far behind it (beyond limits.maxStepXBack) [m]
