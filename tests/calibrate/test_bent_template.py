@@ -175,3 +175,23 @@ def test_rigid_clamps_and_the_model_reference_find_a_common_knee_bend_error_on_a
     e = _second_posture_error({"L": -1.0, "R": -1.0}, clamp="rigid", reference="model")
     assert max(abs(e["L"]), abs(e["R"])) < 0.5, e
     assert e["rms"] <= 0.25, e
+
+
+@pytest.mark.slow
+def test_a_second_posture_that_refuses_keeps_the_template_result_and_says_why():
+    """Day robot 35 (found by the day bench): in the bent template its left sole carries no load,
+    so the second posture refuses before its first sweep. The calibration then keeps exactly the
+    straight template's result (the same run without a second posture) and says why, instead of
+    stopping the day's legs stage."""
+    from naokit.calibrate.run import calibrate_sim
+    from naokit.day.robots import SimDayRobot
+    from naokit.day.stages import LEGS_FIXTURE, LEGS_INIT, LEGS_METHOD, LEGS_SECOND_KNEE_DEG
+
+    faults = SimDayRobot(35).template_faults()
+    kw = {"seed": 35, "fixture": LEGS_FIXTURE, "init": LEGS_INIT}
+    with_second = calibrate_sim(LEGS_METHOD, faults, second_knee=math.radians(LEGS_SECOND_KNEE_DEG), **kw)
+    template_only = calibrate_sim(LEGS_METHOD, faults, **kw)
+    assert len(with_second.notes) == 1 and "feet not loaded" in with_second.notes[0]
+    assert template_only.notes == []
+    assert with_second.estimated == template_only.estimated
+    assert math.isfinite(with_second.rms_all_deg)

@@ -178,14 +178,18 @@ class Template:
         """Refuse to calibrate a robot that is not (correctly) in the template."""
         c = self.mean_currents(0.2)[LEG_MOTOR_IDX].sum()
         if not (self.config.min_plausible_sum_a <= c <= self.config.max_plausible_sum_a):
-            raise SafetyStop(f"summed leg current {c:.3f} A is implausible for a robot in the template "
+            raise NotInTemplate(f"summed leg current {c:.3f} A is implausible for a robot in the template "
                              f"(expected {self.config.min_plausible_sum_a}..{self.config.max_plausible_sum_a} A)"
                              " - is the robot strapped in and powered?")
         f = self.robot.fsr()
         load_l, load_r = float(np.sum(f.left)), float(np.sum(f.right))
         if not (np.isfinite(load_l) and np.isfinite(load_r)) or min(load_l, load_r) < 1.0:
-            raise SafetyStop(f"feet not loaded (FSR left {load_l:.1f} N, right {load_r:.1f} N)"
+            raise NotInTemplate(f"feet not loaded (FSR left {load_l:.1f} N, right {load_r:.1f} N)"
                              " - the robot is not standing in the template")
+
+
+class NotInTemplate(SafetyStop):
+    """The robot is not (correctly) in the template: checked before any sweep, so nothing has moved."""
 
 
 def zero_offsets() -> dict[str, float]:

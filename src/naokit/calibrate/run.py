@@ -20,6 +20,7 @@ from naokit.calibrate.config import CalibrationConfig, load_config
 from naokit.calibrate.procedures import (
     LEG_MOTORS,
     CalibrationState,
+    NotInTemplate,
     ProgressFn,
     Sweep,
     Template,
@@ -64,6 +65,7 @@ class SimCalibration:
     evaluations: int
     sweeps: list[Sweep] = field(default_factory=list)
     resumed: bool = False
+    notes: list[str] = field(default_factory=list)  # e.g. a second posture that was skipped, and why
 
     def to_json(self) -> dict:
         return {
@@ -73,7 +75,7 @@ class SimCalibration:
             "rms_error_deg": self.rms_error_deg, "rms_all_deg": self.rms_all_deg,
             "observable_joints": self.observable_joints,
             "sim_seconds": round(self.sim_seconds, 2), "wall_seconds": round(self.wall_seconds, 2),
-            "evaluations": self.evaluations, "resumed": self.resumed,
+            "evaluations": self.evaluations, "resumed": self.resumed, "notes": self.notes,
         }
 
 
@@ -171,12 +173,18 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
                                  expected_currents=expected, initial=initial)
             est, sweeps, evals, resumed = res.offsets, res.sweeps, res.evaluations, res.resumed
     sim_s = robot.time()
+    notes: list[str] = []
     if second_knee is not None and method != "sensors":
         if fixture != "torso":
             raise InputError("the second posture (bent knees) is a torso-clamped template: use --fixture torso")
-        res2 = second_posture(faults, seed, est, cfg, second_knee, state_file, resume, progress)
-        est, sweeps, evals = res2.offsets, sweeps + res2.sweeps, evals + res2.evaluations
-        sim_s += res2.sim_seconds
+        try:
+            res2 = second_posture(faults, seed, est, cfg, second_knee, state_file, resume, progress)
+        except NotInTemplate as exc:  # refused before its first sweep: the template result stands
+            notes.append(f"second posture (knees bent) skipped: {exc}; the knee-bend patterns stay as the "
+                         "straight template left them")
+        else:
+            est, sweeps, evals = res2.offsets, sweeps + res2.sweeps, evals + res2.evaluations
+            sim_s += res2.sim_seconds
     if gyro:
         est = gyro_calibration(tpl, est)
     truth = true_calibration(faults) if faults is not None else {}
@@ -184,7 +192,8 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
     return SimCalibration(
         method, fixture, gyro, {j: est[j] for j in LEG_MOTORS}, truth,
         math.degrees(rms_error(est, truth, obs)) if obs and truth else math.nan,
-        math.degrees(rms_error(est, truth, LEG_MOTORS)) if truth else math.nan, obs, sim_s, time.perf_counter() - t0, evals, sweeps, resumed)
+        math.degrees(rms_error(est, truth, LEG_MOTORS)) if truth else math.nan, obs, sim_s, time.perf_counter() - t0, evals, sweeps, resumed,
+        notes)
 
 
 def second_posture(faults, seed: int, start: dict[str, float], config: CalibrationConfig, knee: float,

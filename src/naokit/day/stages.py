@@ -202,10 +202,12 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
                "true_deg": {j: math.degrees(v) for j, v in res.true.items()},
                "knee_bend_error_deg": knee_bend, "rms_all_without_knee_bend_deg": rms_rest,
                "sim_seconds": res.sim_seconds, "evaluations": res.evaluations, "resumed": res.resumed,
-               "plot": "legs/currents.png"}
+               "notes": res.notes, "plot": "legs/currents.png"}
     summary = (f"RMS offset error over all 11 joints {res.rms_all_deg:.2f} deg (factory {factory_all:.2f} deg), "
                f"worst {numbers['max_error_deg']:.2f} deg; error along the knee-bend pattern "
-               f"L {knee_bend['L']:+.2f}, R {knee_bend['R']:+.2f} deg")
+               f"L {knee_bend['L']:+.2f}, R {knee_bend['R']:+.2f} deg" + "".join(f"; {n}" for n in res.notes))
+    for n in res.notes:
+        ctx.say(f"   {n}")
     cal = JointCalibration(calibration_of(res), comment=f"naokit day: legs {LEGS_METHOD} / {LEGS_FIXTURE}")
     return StageOutput([cal], summary, numbers)
 
