@@ -109,10 +109,7 @@ class ImpulseDetector:
                 return 0.0
             self._pre += acc * dt
             if not self._confirmed:
-                if abs(self._pre) < self.min_dv:
-                    return 0.0
-                self._confirmed = True
-                self.pushes += 1
+                return self.update_confirm()
             out, self._pre = self._pre, 0.0
             self.dv += out
             return out
@@ -129,7 +126,8 @@ class ImpulseDetector:
         return 0.0
 
     def update_confirm(self) -> float:
-        """At the start of a window: act at once if its integral already exceeds `min_dv`."""
+        """Until a window is confirmed: act once its integral exceeds `min_dv` (at once at its start,
+        or later in it)."""
         if abs(self._pre) < self.min_dv:
             return 0.0
         self._confirmed = True
