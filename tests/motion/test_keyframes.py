@@ -38,3 +38,27 @@ def test_pose_mirrors_roll_and_yaw_joints():
                               ("LHipRoll", "RHipRoll", -1), ("LKneePitch", "RKneePitch", 1),
                               ("LAnkleRoll", "RAnkleRoll", -1), ("LHipYawPitch", "RHipYawPitch", 1)):
         assert q[JOINT_INDEX[right]] == pytest.approx(sign * q[JOINT_INDEX[left]])
+
+
+def test_a_start_measured_beyond_a_joint_limit_is_clipped_and_nothing_beyond_is_commanded():
+    # the hand rests at 0 (its lower limit); an encoder offset of -0.6 deg makes it read just below
+    off = np.zeros(len(JOINT_INDEX))
+    off[JOINT_INDEX["LHand"]] = np.radians(-0.6)
+    r = SimRobot(faults=Faults(encoder_offsets=off), seed=2)
+    lo, hi = r._desc.limits()
+    qpos = r.data.qpos.copy()
+    qpos[r._qadr[JOINT_INDEX["LHand"]]] = lo[JOINT_INDEX["LHand"]]
+    hold = r._command.copy()
+    hold[JOINT_INDEX["LHand"]] = lo[JOINT_INDEX["LHand"]]
+    r.set_state(qpos, hold)
+    r.step(2)
+    assert r.joint_angles()[JOINT_INDEX["LHand"]] < lo[JOINT_INDEX["LHand"]]  # the reading is out of range
+    a = pose((0, 0), (90, 10, -90, -10, 0, 0.5), (0, 0, -20, 40, -20, 0))
+    before = r.clamp_warnings
+    player = KeyframePlayer(r, [KeyFrame(0.3, a, stiffness(1.0, 0.8))])
+    first = None
+    while player.cycle():
+        first = r._command.copy() if first is None else first
+        r.step()
+    assert r.clamp_warnings == before  # no target beyond the limits was sent
+    assert first[JOINT_INDEX["LHand"]] == pytest.approx(lo[JOINT_INDEX["LHand"]], abs=1e-3)

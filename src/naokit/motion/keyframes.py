@@ -3,9 +3,8 @@
 
 A `KeyFrame` is a full posture (26,) [rad], a stiffness vector (26,) in [0, 1] and the time
 [s] to move there from the previous frame. `KeyframePlayer(robot, frames)` starts from the
-robot's *measured* joint angles (so a motion can begin from whatever pose the robot is in), clips the key postures to the
-joint ranges
-and interpolates each joint with a smooth step (zero velocity at every key posture); the
+robot's *measured* joint angles (so a motion can begin from whatever pose the robot is in), clips that
+start and the key postures to the joint ranges and interpolates each joint with a smooth step (zero velocity at every key posture); the
 stiffness is interpolated linearly. A key frame may carry a gate (`pitch_below` or
 `pitch_above`, with `max_hold`): its posture is held until |IMU pitch| is below `pitch_below`
 (or the signed pitch is above `pitch_above`), at most `max_hold` seconds longer (closed-loop timing, as the teams' keyframe engines wait for the body angle). `cycle()` commands one control cycle and returns True
@@ -109,7 +108,9 @@ class KeyframePlayer:
         self._lo, self._hi = lo, hi
         self.dt = float(robot.dt)
         q0 = np.asarray(robot.joint_angles(), dtype=float).copy() if start is None else np.asarray(start, float)
-        self._from = q0
+        # the measured start (encoder noise and offsets) can lie just outside a joint's range, e.g. a hand
+        # at -0.01: start from the nearest reachable posture so no target beyond the limits is ever sent
+        self._from = np.clip(q0, lo, hi)
         self._s_from = self.frames[0].stiffness
         self.index = 0
         self.t = 0.0  # time in the current segment [s]
