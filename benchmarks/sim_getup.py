@@ -1,10 +1,13 @@
 """Get-up and safe-fall benchmark on the MuJoCo NAO (naokit.sim.getup, naokit.motion).
 
-Get-up: `--trials` trials from the front and from the back (`naokit sim getup`), trial k on
-seed `--seed` + k: lying pose (heading, +-10 deg roll, +-8 deg pitch, one of three lying
-postures, joints +-6 deg), encoder offsets and the realistic profile's physical variation
+Get-up: `--trials` trials from each start of `--from` (default front, back, left, right; `naokit
+sim getup`), trial k on seed `--seed` + k: lying pose (heading, +-10 deg roll, +-8 deg pitch, one of
+three lying postures - two on a side -, joints +-6 deg), encoder offsets and the realistic profile's physical variation
 (turf friction/compliance, gear friction, battery, sensor noise) all drawn from the seed.
-Success = torso upright (< 25 deg) above 0.27 m within 15 s, then standing for 2 s.
+Success = torso upright (< 25 deg) above 0.27 m within 15 s, then standing for 2 s (the whole
+get-up counts: recoveries from a side or from sitting and retries included). On a side the NAO is
+unstable: a robot laid on its side may roll onto its back or front while it settles (the table
+says how many still lay so when the get-up began) - the target (>= 9/10) is for front and back.
 The key frames were tuned on seeds 1-30, 101-120 (the rock-back variants on 101-114, the back
 motion on 1-12); the default seeds 201.. are held out.
 
@@ -13,7 +16,8 @@ without and with the fall guard (naokit.motion.fall): fall counted, how long bef
 reached the floor the guard acted, stiffness lowered before the impact, head impact force
 (MuJoCo contact force on the head sphere).
 
-    nice .venv/bin/python benchmarks/sim_getup.py [--trials 10] [--seed 201] [--falls 3] [--json]
+    nice .venv/bin/python benchmarks/sim_getup.py [--trials 10] [--seed 201] [--falls 3]
+        [--from front,back,left,right] [--json]
 """
 
 from __future__ import annotations
@@ -28,50 +32,80 @@ from naokit.benchmark import run_script
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 
+STARTS = ("front", "back", "left", "right")
+
+
 def options(ap) -> None:
-    ap.add_argument("--trials", type=cc.int_range(1, 1000), default=10, help="get-up trials per side (default: 10)")
+    ap.add_argument("--trials", type=cc.int_range(1, 1000), default=10, help="get-up trials per start (default: 10)")
+    ap.add_argument("--from", dest="starts", type=cc.choice_list(*STARTS), default=list(STARTS),
+                    help="how the robot is laid down, a comma list (default: front,back,left,right)")
     ap.add_argument("--falls", type=cc.int_range(0, 100), default=3, help="pushed falls per direction (default: 3)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="realism profile of the simulated robot (default: realistic)")
+    from naokit.executor import add_executor_options
+
+    add_executor_options(ap)  # --workers N (default: the cores), --ray [ADDRESS]; results do not depend on them
 
 
 def run(a, progress) -> dict:
-    from naokit.sim.getup import fall_trial, run_getup
-    from naokit.sim.realism import Realism
+    from naokit.executor import Job, executor_from_args, run_jobs
+    from naokit.sim.getup import GetupTrial, fall_job, summarize, trial_job
 
-    real = Realism(a.realism)
-    rows, getups = [], {}
+    seeds = range(a.seed, a.seed + a.trials)
+    dirs = ("front", "back", "left", "right")
+    jobs = [Job(f"getup-{side}-{s}", trial_job, (side, s, a.realism), seed=s) for side in a.starts for s in seeds]
+    jobs += [Job(f"fall-{d}-{int(g)}-{a.seed + k}", fall_job, (d, g, a.seed + k, a.realism), seed=a.seed + k)
+             for d in dirs for g in (False, True) for k in range(a.falls)]
+    progress(f"{len(jobs)} jobs: get-up from {', '.join(a.starts)} ({a.trials} trials each), "
+             f"{a.falls} pushed falls per direction without/with the guard ...")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        for side in ("front", "back"):
-            progress(f"get-up from the {side}: {a.trials} trials ...")
-            r = run_getup(side, a.trials, seed=a.seed, realism=real)
-            getups[side] = r.to_json()
-            med = r.median_time_s
-            rows.append([side, r.trials, r.successes, "-" if med is None else med,
-                         sum(1 for t in r.runs if t.detected == side), f"{a.seed}..{a.seed + a.trials - 1}"])
-        falls, frows = [], []
-        for direction in ("front", "back", "left", "right"):
-            progress(f"safe fall {direction}: {a.falls} pushes ...")
-            bare = [fall_trial(direction, False, a.seed + k, realism=real) for k in range(a.falls)]
-            safe = [fall_trial(direction, True, a.seed + k, realism=real) for k in range(a.falls)]
-            falls += [vars(t) for t in bare + safe]
-            if not a.falls:
-                continue
-            lead = [t.detected_before_ground_s for t in safe if t.detected_before_ground_s is not None]
-            frows.append([direction, a.falls, sum(t.falls_counted for t in safe),
-                          "-" if not lead else round(statistics.median(lead), 2),
-                          sum(1 for t in safe if t.soft_before_ground),
-                          round(statistics.median(t.head_peak_force_n for t in bare), 1),
-                          round(statistics.median(t.head_peak_force_n for t in safe), 1)])
+        sweep = run_jobs(jobs, executor_from_args(a, len(jobs)),
+                         progress=lambda done, total, failed, eta: progress(f"  {done}/{total} jobs done"))
+    if sweep.failures:
+        from naokit.errors import NaokitError
+
+        raise NaokitError(f"{len(sweep.failures)} trial(s) failed, first: {sweep.failures[0]['key']}: "
+                          f"{sweep.failures[0]['error']}")
+    out = dict(zip([j.key for j in jobs], sweep.results, strict=True))
+    rows, getups = [], {}
+    for side in a.starts:
+        r = summarize(side, [GetupTrial(**out[f"getup-{side}-{s}"]) for s in seeds], a.seed, a.realism)
+        getups[side] = r.to_json()
+        med = r.median_time_s
+        # hard cases apart: trials that needed a recovery from a side or from sitting, and how many of those stood
+        rolled = [t for t in r.runs if t.side_rolls]
+        sat = [t for t in r.runs if t.sit_ups]
+        rows.append([side, r.trials, r.successes, "-" if med is None else med,
+                     sum(1 for t in r.runs if t.detected == side),
+                     f"{len(rolled)} ({sum(t.success for t in rolled)} stood)",
+                     f"{len(sat)} ({sum(t.success for t in sat)} stood)",
+                     sum(1 for t in r.runs if t.attempts > 1), f"{a.seed}..{a.seed + a.trials - 1}"])
+    falls, frows = [], []
+    for direction in dirs:
+        bare = [out[f"fall-{direction}-0-{a.seed + k}"] for k in range(a.falls)]
+        safe = [out[f"fall-{direction}-1-{a.seed + k}"] for k in range(a.falls)]
+        falls += bare + safe
+        if not a.falls:
+            continue
+        lead = [t["detected_before_ground_s"] for t in safe if t["detected_before_ground_s"] is not None]
+        frows.append([direction, a.falls, sum(t["falls_counted"] for t in safe),
+                      "-" if not lead else round(statistics.median(lead), 2),
+                      sum(1 for t in safe if t["soft_before_ground"]),
+                      round(statistics.median(t["head_peak_force_n"] for t in bare), 1),
+                      round(statistics.median(t["head_peak_force_n"] for t in safe), 1)])
     seeds = f"get-up {a.seed}..{a.seed + a.trials - 1}; falls {a.seed}..{a.seed + max(a.falls, 1) - 1}"
     return {
-        "realism": a.realism, "seeds": seeds, "scene_set": "lying front/back on the hsl2026-small field; pushed falls",
-        "target": ">= 9/10 from each side", "target_met": all(g["successes"] >= 0.9 * g["trials"] for g in getups.values()),
-        "getup": getups, "falls": falls,
+        "realism": a.realism, "seeds": seeds, "scene_set": "lying front/back/left/right on the hsl2026-small field; pushed falls",
+        "target": ">= 9/10 from the front and from the back",
+        "target_met": all(getups[k]["successes"] >= 0.9 * getups[k]["trials"] for k in ("front", "back") if k in getups)
+        if any(k in getups for k in ("front", "back")) else None,
+        "getup": getups, "falls": falls, "executor": sweep.executor,
         "tables": [
             {"name": "getup", "title": f"Get-up in MuJoCo ({a.realism} profile, held-out seeds {a.seed}..{a.seed + a.trials - 1})",
-             "columns": ["from", "trials", "successes", "median time [s]", "side read from the IMU", "seeds"],
+             "columns": ["laid down on", "trials", "successes", "median time [s]", "still so when the get-up began",
+                         "needed a side roll (stood)", "needed a sitting recovery (stood)", "more than one attempt",
+                         "seeds"],
              "rows": rows},
             {"name": "safe_fall", "title": f"Safe fall: pushed robots without and with the fall guard ({a.realism} profile)",
              "columns": ["fall", "pushes", "falls counted", "detected before the torso was down [s]",

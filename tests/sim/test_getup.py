@@ -39,7 +39,7 @@ def test_bad_input_is_one_clear_error(capsys):
         run_getup("side", 1)
     with pytest.raises(InputError):
         run_getup("front", 0)
-    assert main(["sim", "getup", "--from", "left", "--trials", "1"]) == 2
+    assert main(["sim", "getup", "--from", "upside-down", "--trials", "1"]) == 2  # left/right are starts now
     assert main(["sim", "getup", "--from", "front", "--trials", "0"]) == 2
     assert main(["sim", "getup", "--from", "sideways", "--trials", "1", "--json"]) == 2
     out = capsys.readouterr()

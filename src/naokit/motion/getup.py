@@ -11,17 +11,25 @@ so the arms get under the back, then elbows and hips together).
 
 Closed loop: the key frames after the rock back carry an abort gate (`KeyFrame.abort_tilt`):
 when the IMU says the body is falling instead of rising (tilt beyond `ABORT_TILT`, or beyond
-`FACE_DOWN_TILT` while rocking back), the motion stops, the fall guard's safe fall
-(`naokit.motion.fall.FallGuard`) takes over until the robot lies still, and the next attempt
-starts from the side it now lies on with the next rock-back variant (`ROCK_BACK`). While the
-squat closes and the robot stands, the hips get sagittal feedback from the IMU pitch
-(`KeyFrame.balance`, `BALANCE`): a torso pitching forwards is righted before it tips the robot
-over. The back motion's tip onto the front is gated on the IMU pitch (`pitch_above`).
+`FACE_DOWN_TILT` while rocking back), the motion stops and the fall guard's safe fall
+(`naokit.motion.fall.FallGuard`) takes over until the robot lies still. While the squat closes and
+the robot stands, the hips get sagittal feedback from the IMU pitch (`KeyFrame.balance`,
+`BALANCE`): a torso pitching forwards is righted before it tips the robot over. The back motion's
+tip onto the front is gated on the IMU pitch (`pitch_above`; `end_below`: a tip that never came
+ends the motion), and lying down after it ends the motion when the torso rocks back up
+(`stop_below`, `RISING_PITCH`).
 
-`lying_side(imu) -> "front" | "back" | None` tells the side from the IMU angles;
-`getup_frames(side, variant=0) -> list[KeyFrame]`; `GetUp(robot)` chooses the side from the IMU
-and plays the motion (`cycle()` True while it runs, `side`, `first_side`, `player`, `attempts`,
-`aborts`, `rolls`, `done`).
+Every lying state (`GetUp`): after a motion (ended, failed or aborted) the robot settles and the
+engine reads the state again - front, back, left or right side (`lying_pose`, IMU), sitting
+(upright but the feet unloaded, `on_feet`, FSRs) or on its feet - and plays the motion for it:
+front get-up; back motion, then the front get-up; the side roll onto the front (`SIDE_ROLLS`);
+from sitting the back motion's tip again (`_sitting`). Front/back attempts and side/sitting
+recoveries have bounded budgets; the next front attempt plays the next rock back (`ROCK_BACK`).
+
+`lying_side(imu) -> "front" | "back" | None` (pitch only), `lying_pose(imu) -> front | back | left |
+right | None`; `getup_frames(state, variant=0) -> list[KeyFrame]`; `GetUp(robot)` (`cycle()` True
+while it runs, `read_state()`, `side`, `first_side`, `history`, `player`, `attempts`, `aborts`,
+`rolls`, `side_rolls`, `sit_ups`, `done`).
 """
 
 from __future__ import annotations
@@ -31,24 +39,63 @@ import math
 import numpy as np
 
 from naokit.motion.fall import STILL_RATE, STILL_S, FallGuard
-from naokit.motion.keyframes import KeyFrame, KeyframePlayer, pose, stiffness
+from naokit.motion.keyframes import KeyFrame, KeyframePlayer, imu_tilt, pose, stiffness
 from naokit.robot.port import Robot
 from naokit.robot.postures import posture
 
 SIDES = ("front", "back")
+LYING = ("front", "back", "left", "right")  # every lying state `lying_pose` reads
 LYING_TILT = math.radians(50.0)  # pitch beyond this (IMU angleY) = lying on the front/back
 SAFE_FALL_MAX_S = 1.5  # [s] at most this long in the safe fall after an aborted motion
 SETTLE_MAX_S = 1.0  # [s] at most this long waiting for the body to be still between two motions
+# a tip forwards that has not come within its hold (the IMU pitch still below `ROLLED_TILT`) ends the back
+# motion: the robot still sits up or has fallen back, and the state read next chooses the motion (the
+# sitting recovery tries the tip again) instead of lying down backwards
+TIP_GATE_ENDS = True
 # the back motion ends with the robot tipped onto its front: chest down at least this far (IMU pitch)
 ROLLED_TILT = math.radians(25.0)
+# lying down after the tip: a torso that rocks back up (IMU pitch below this) ends the back motion - the
+# sitting recovery then catches it with the hands behind the hips and tips it again
+RISING_PITCH = math.radians(20.0)
+# the soles carry the body: a standing NAO (5.3 kg) loads its FSRs with about 50 N, sitting on the floor
+# with the legs out the feet carry only a part of the legs' weight
+FEET_LOADED_N = 25.0
 
 
 def lying_side(imu) -> str | None:
+    """front / back from the IMU pitch alone (None otherwise, also on a side); see `lying_pose`."""
     if imu.angle_y > LYING_TILT:
         return "front"
     if imu.angle_y < -LYING_TILT:
         return "back"
     return None
+
+
+def gravity_up(imu) -> tuple[float, float, float]:
+    """The world's up direction in the torso frame (x forward, y left, z up) from the IMU angles
+    (angleX = atan2(a_y, a_z), angleY = atan2(-a_x, hypot(a_y, a_z)) of the accelerometer at rest).
+    Near pitch +-90 deg angleX is ill-defined, but its weight cos(angleY) is then about 0."""
+    r, p = float(imu.angle_x), float(imu.angle_y)
+    return -math.sin(p), math.sin(r) * math.cos(p), math.cos(r) * math.cos(p)
+
+
+def lying_pose(imu) -> str | None:
+    """How the robot lies, from the IMU: "front" (chest down), "back", "left" or "right" (lying on
+    that side: roll beyond 90 deg to the left or right), or None when the torso is tilted less than
+    `LYING_TILT` (upright: standing, squatting or sitting). The lying direction is the torso axis
+    closest to the vertical among forward (x) and left (y)."""
+    if imu_tilt(imu) < LYING_TILT:
+        return None
+    ux, uy, _ = gravity_up(imu)
+    if abs(ux) >= abs(uy):
+        return "front" if ux < 0 else "back"
+    return "right" if uy > 0 else "left"
+
+
+def on_feet(fsr) -> bool:
+    """The soles carry the body (total FSR force above `FEET_LOADED_N`): standing or squatting, not
+    sitting on the floor."""
+    return float(np.sum(fsr.left) + np.sum(fsr.right)) > FEET_LOADED_N
 
 
 # sagittal feedback (naokit.motion.keyframes.KeyFrame.balance) while closing the squat and standing up
@@ -125,56 +172,144 @@ def _back() -> list[KeyFrame]:
         KeyFrame(0.35, pose((0, 29), (-51.83, 2.17, 90, -2, 0, 0), (-65, 19.98, -78.68, 80.42, -9.49, 40.66)), s,
                  "frog legs"),
         KeyFrame(1.0, pose((0, -6.18), (-60, -15, 90, -23.59, 0, 0), (-65, 45, -83.75, 0, -67.85, -2.72)), s,
-                 "tip forwards", pitch_above=math.radians(65.0), max_hold=1.0),
+                 "tip forwards", pitch_above=math.radians(65.0), max_hold=1.0, end_below=ROLLED_TILT if TIP_GATE_ENDS else None),
         # legs back first, keeping them spread, arms relaxed (pressed overhead they would lever the body back over)
         KeyFrame(LIE[0], pose((0, -20), (LIE[1], LIE[2], 90, LIE[3], 0, 0), (LIE[4], LIE[5], LIE[6], LIE[7], LIE[8], 0)),
-                 stiffness(LIE[9], LIE[10]), "legs back"),
-        KeyFrame(LIE[11], pose((0, -20), (90, 40, -90, -30, 0, 0), (0, 0, 0, 0, 0, 0)), stiffness(0.8, LIE[12]), "lie flat"),
+                 stiffness(LIE[9], LIE[10]), "legs back", stop_below=RISING_PITCH),
+        KeyFrame(LIE[11], pose((0, -20), (90, 40, -90, -30, 0, 0), (0, 0, 0, 0, 0, 0)), stiffness(0.8, LIE[12]), "lie flat",
+                 stop_below=RISING_PITCH),
     ]
 
 
+def _sitting() -> list[KeyFrame]:
+    """From sitting on the floor (a tip forwards that did not come, a lying down that rocked the robot
+    back up): the back motion from its sitting posture on - hands behind the hips, frog legs, the tip."""
+    frames = _back()
+    return frames[[f.name for f in frames].index("sit"):]
+
+
+# the roll from a side onto the front (left-side values for lying on the RIGHT side, mirrored for the
+# left): (upper arm, upper leg, lower arm, lower leg) [deg]. The upper arm reaches forwards across the
+# chest and the upper leg swings forwards (hip flexed and adducted): the centre of mass moves in front of
+# the shoulder and hip the body lies on and it rolls chest down. Held until the IMU reads the front (at
+# most `SIDE_HOLD_S` longer), then the robot lies prone. Recovery k plays SIDE_ROLLS[k % 2]: the first
+# pushes with the lower arm behind the back and the lower hip extended, the second takes the lower arm
+# overhead out of the way (on tuning seeds 1-10, both sides, the 15 robots still on their side after
+# settling: 12 and 11 chest down; the first leaves 2 on the side, the second 4 on the back).
+SIDE_ROLLS = (
+    ((0, -18, -90, -30, 0, 0), (0, -21, -90, 0, 0, 0), (119, 40, -90, -10, 0, 0), (0, 0, 20, 0, 0, 0)),
+    ((0, -18, -90, -30, 0, 0), (0, -21, -90, 0, 0, 0), (-90, 10, -90, -10, 0, 0), (0, 0, 0, 0, 0, 0)),
+)
+SIDE_HOLD_S = 1.0
+
+
+def _side(which: str, variant: int = 0) -> list[KeyFrame]:
+    up_arm, up_leg, lo_arm, lo_leg = SIDE_ROLLS[variant % len(SIDE_ROLLS)]
+    if which == "right":
+        reach = pose((0, 20), up_arm, up_leg, right_arm=lo_arm, right_leg=lo_leg)
+    else:
+        reach = pose((0, 20), lo_arm, lo_leg, right_arm=up_arm, right_leg=up_leg)
+    prone = pose((0, -20), (90, 10, -90, -10, 0, 0), (0, 0, 0, 0, 0, 0))
+    return [KeyFrame(0.5, reach, stiffness(1.0, 1.0), "reach over", pitch_above=LYING_TILT, max_hold=SIDE_HOLD_S),
+            KeyFrame(0.4, prone, stiffness(0.8, 0.8), "lie prone")]
+
+
 def getup_frames(side: str, variant: int = 0) -> list[KeyFrame]:
-    """The key frames from `side`; `variant` picks the rock back (`ROCK_BACK`) of the front."""
+    """The key frames from `side` (front, back, left, right or sitting); `variant` picks the rock
+    back (`ROCK_BACK`) of the front and the roll (`SIDE_ROLLS`) from a side."""
     if side == "front":
         return _front(variant)
     if side == "back":
         return _back()
-    raise ValueError(f"side: expected front or back, got {side!r}")
+    if side in ("left", "right"):
+        return _side(side, variant)
+    if side == "sitting":
+        return _sitting()
+    raise ValueError(f"side: expected front, back, left, right or sitting, got {side!r}")
 
 
 class GetUp:
-    """Stand up from lying: the side from the IMU, then the key frames of that side. From the
-    back the get-up has two motions: the back motion sits up and tips the robot onto its front,
-    then (once it lies still, `SETTLE_MAX_S`) the front motion stands it up - one attempt.
-    When a motion is aborted (safe fall, see the module docstring) or ends with the robot still
-    lying (the IMU pitch beyond `LYING_TILT`), it tries again from the side it now lies on with
-    the next variant, up to `attempts` attempts in all. `first_side` is the side read at the
-    start, `side` the side of the motion playing now."""
+    """Stand up from wherever the robot lies (see the module docstring): the state from the IMU and
+    the FSRs (`read_state`: front, back, left, right, sitting, or None when on its feet), then the
+    motion for it. A front or back get-up spends one of `attempts` attempts (the back motion's roll
+    onto the front and the front get-up after it are one attempt); the recoveries from a side (roll onto
+    the front) or from sitting (the tip forwards again) spend one of `recoveries`. When a motion has
+    ended and the robot is not on its feet, it holds the last posture until the body is still (at most
+    `SETTLE_MAX_S`), reads the state again and goes on from there; an aborted motion (a key frame's
+    abort gate) first falls safely (`FallGuard`, at most `SAFE_FALL_MAX_S`). With both budgets spent
+    the robot stays where it is. `first_side` is the state read at the start, `side` the motion playing
+    now, `history` the motions played; counters `attempts`, `aborts`, `rolls` (back motions that
+    ended on the front), `side_rolls`, `sit_ups`."""
 
-    def __init__(self, robot: Robot, side: str | None = None, attempts: int = 3) -> None:
+    def __init__(self, robot: Robot, side: str | None = None, attempts: int = 3, recoveries: int = 3) -> None:
         self.robot = robot
-        self.side = side or lying_side(robot.imu())
-        self.first_side = self.side
         self.attempts = 0
         self.max_attempts = int(attempts)
+        self.recoveries = 0
+        self.max_recoveries = int(recoveries)
         self.player = None
+        self.side: str | None = None
+        self.history: list[str] = []
         self.falling: FallGuard | None = None  # the safe fall after an aborted motion
         self.falling_t = 0.0
         self.settle_t: float | None = None  # waiting for the body to be still between two motions
         self._still = 0.0
         self.aborts = 0
-        self.rolls = 0  # back motions that ended with the robot on its front
-        self.finished = False  # the last motion has ended (standing, or given up after `attempts`)
-        if self.side:
-            self._begin(self.side)
+        self.rolls = 0
+        self.side_rolls = 0
+        self.sit_ups = 0
+        self.finished = False  # the last motion has ended (standing, or both budgets spent)
+        self.first_side = side or self.read_state()
+        if self.first_side is not None and not self._dispatch(self.first_side):
+            self.finished = True
 
-    def _begin(self, side: str, new_attempt: bool = True) -> None:
+    def read_state(self) -> str | None:
+        """front / back / left / right (`lying_pose`), sitting (torso upright, feet not loaded), None
+        (on its feet)."""
+        state = lying_pose(self.robot.imu())
+        if state is None and not on_feet(self.robot.fsr()):
+            return "sitting"
+        return state
+
+    def _play(self, side: str, variant: int) -> None:
         self.side = side
-        self.player = KeyframePlayer(self.robot, getup_frames(side, self.attempts - (0 if new_attempt else 1)))
-        if new_attempt:
-            self.attempts += 1
+        self.history.append(side)
+        self.player = KeyframePlayer(self.robot, getup_frames(side, variant))
         self.falling = None
         self.settle_t = None
+
+    def _dispatch(self, state: str) -> bool:
+        """Start the motion for `state`; False when its budget is spent."""
+        if state in SIDES:
+            if self.attempts >= self.max_attempts:
+                return False
+            self.attempts += 1
+            self._play(state, self.attempts - 1)
+            return True
+        if self.recoveries >= self.max_recoveries:
+            return False
+        self.recoveries += 1
+        if state == "sitting":
+            self.sit_ups += 1
+            self._play(state, 0)
+        else:
+            self.side_rolls += 1
+            self._play(state, self.side_rolls - 1)
+        return True
+
+    def _next(self) -> bool:
+        """The last motion is over and the body still: go on from the state it is in now."""
+        state = self.read_state()
+        if state is None:
+            self.finished = True
+            return False
+        if self.side in ("back", "sitting") and state == "front" and self.attempts >= 1:
+            self.rolls += 1  # the back get-up goes on from the front: same attempt, same variant
+            self._play("front", self.attempts - 1)
+        elif not self._dispatch(state):
+            self.finished = True
+            return False
+        return self.player.cycle()
 
     def _settled(self) -> bool:
         """Hold the last posture until the gyro is quiet for `STILL_S` (at most `SETTLE_MAX_S`)."""
@@ -188,37 +323,32 @@ class GetUp:
         """One control cycle; False once the last motion has ended (standing or given up)."""
         if self.player is None or self.finished:
             return False
-        if self.falling is not None:  # an aborted motion: safe fall, then try again once still
+        if self.falling is not None:  # an aborted motion: safe fall, then go on once still
             self.falling.cycle()
             if self.falling.state != "lying" and self.falling_t < SAFE_FALL_MAX_S:
                 self.falling_t += self.robot.dt
                 return True
             self.falling = None
-        elif self.settle_t is not None:
+            return self._next()
+        if self.settle_t is not None:
             if not self._settled():
                 return True
             self.settle_t = None
-            self.rolls += 1
-            self._begin("front", new_attempt=False)  # the back get-up goes on from the front
-            return self.player.cycle()
-        elif self.player.cycle():
+            return self._next()
+        if self.player.cycle():
             return True
-        elif self.player.aborted:
+        if self.player.aborted:
             self.aborts += 1
             self.falling, self.falling_t = FallGuard(self.robot), 0.0
             self.falling.cycle()
             return True
-        elif self.side == "back" and float(self.robot.imu().angle_y) > ROLLED_TILT:
-            self.settle_t, self._still = 0.0, 0.0  # tipped onto the front: settle, then the front motion
-            return True
-        again = lying_side(self.robot.imu())
-        if again is not None and self.attempts < self.max_attempts:
-            self._begin(again)
-            return self.player.cycle()
-        self.finished = True
-        return False
+        if self.read_state() is None:  # on its feet: the get-up is over
+            self.finished = True
+            return False
+        self.settle_t, self._still = 0.0, 0.0  # still down: settle, then go on from where it lies
+        return True
 
     @property
     def done(self) -> bool:
-        """True once the get-up has ended (standing, or given up after `attempts`)."""
+        """True once the get-up has ended (standing, or both budgets spent)."""
         return self.player is None or self.finished

@@ -7,7 +7,8 @@ robot's *measured* joint angles (so a motion can begin from whatever pose the ro
 start and the key postures to the joint ranges and interpolates each joint with a smooth step (zero velocity at every key posture); the
 stiffness is interpolated linearly. A key frame may carry a gate (`pitch_below` or
 `pitch_above`, with `max_hold`): its posture is held until |IMU pitch| is below `pitch_below`
-(or the signed pitch is above `pitch_above`), at most `max_hold` seconds longer (closed-loop timing, as the teams' keyframe engines wait for the body angle). `cycle()` commands one control cycle and returns True
+(or the signed pitch is above `pitch_above`), at most `max_hold` seconds longer (closed-loop timing, as the teams' keyframe engines wait for the body angle;
+with `end_below` a gate still closed then ends the motion if the pitch is below it, `gate_failed`). `cycle()` commands one control cycle and returns True
 while the motion runs; the caller steps the robot (as for the walking engine). A key frame's
 `abort_tilt` ends the motion early (`aborted`) when the IMU tilt (`imu_tilt`) passes it while
 that frame plays: the closed-loop check that a phase has brought the body where it should be.
@@ -77,6 +78,13 @@ class KeyFrame:
     abort_tilt: float | None = None
     # sagittal feedback (P [rad/rad], D [rad s/rad]) on both hip pitches from the IMU pitch
     balance: tuple[float, float] | None = None
+    # when the gate is still closed after `max_hold` and the signed IMU pitch is below this [rad]: end the
+    # motion there (`gate_failed`; the caller reads where the body is and chooses what to do) instead
+    # of going on with the next key frame
+    end_below: float | None = None
+    # end the motion (`gate_failed`) as soon as the signed IMU pitch falls below this [rad] while this
+    # key frame plays (e.g. a body lying chest down that rocks back up)
+    stop_below: float | None = None
 
 
 _HIP_PITCH = (JOINT_INDEX["LHipPitch"], JOINT_INDEX["RHipPitch"])
@@ -117,6 +125,7 @@ class KeyframePlayer:
         self.elapsed = 0.0
         self.done = False
         self.aborted = False  # a key frame's `abort_tilt` was exceeded
+        self.gate_failed = False  # a key frame with `end_if_gate_fails` ended the motion
 
     @property
     def current(self) -> str:
@@ -154,9 +163,21 @@ class KeyframePlayer:
         if f.abort_tilt is not None and imu_tilt(self.robot.imu()) > f.abort_tilt:
             self.aborted = self.done = True
             return False
+        if f.stop_below is not None and float(self.robot.imu().angle_y) < f.stop_below:
+            self.gate_failed = True  # ended here, holding the posture commanded now
+            self.frames = self.frames[:self.index] + [replace(f, angles=q, stiffness=s)]
+            self.done = True
+            return True
         if self.t >= f.duration - 1e-9:
-            if self.t < f.duration + f.max_hold - 1e-9 and self._gated(f):
-                return True  # gated: hold the key posture a little longer
+            if self._gated(f):
+                if self.t < f.duration + f.max_hold - 1e-9:
+                    return True  # gated: hold the key posture a little longer
+                if f.end_below is not None and float(self.robot.imu().angle_y) < f.end_below:
+                    # the body never got there: end here, holding this posture
+                    self.gate_failed = True
+                    self.frames = self.frames[:self.index + 1]
+                    self.done = True
+                    return True
             self._from, self._s_from = f.angles, f.stiffness
             self.index += 1
             self.t = 0.0

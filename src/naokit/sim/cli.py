@@ -7,7 +7,7 @@
                     [--camera-offset-deg ROLL TILT PAN] [--offsets FILE|SEED|none] [--seed N] [--json]
     naokit sim template --offsets FILE|SEED|none [--sigma-deg 1.0] [--json]
         JSON: {"currents_A": {leg motor: mean current}, "sum_A": float}
-    naokit sim getup --from front|back [--trials 10] [--seed 1] [--realism realistic] [--json]
+    naokit sim getup --from front|back|left|right [--trials 10] [--seed 1] [--realism realistic] [--json]
         JSON: {"from", "trials", "successes", "median_time_s", "runs": [...]}
     naokit sim serve-lola --socket PATH | --tcp HOST:PORT [--inject SEED|FILE] [--fixture template]
                     [--body v6] [--as-fast-as-client] [--truth HOST:PORT] [--once] [--seconds S]
@@ -104,8 +104,8 @@ def register(sub) -> None:
     _robot_options(tp, offsets_required=True, seed_help="seed of the sensor noise")
     tp.set_defaults(func=_template)
 
-    gu = s.add_parser("getup", help="get-up trials from the front or back (keyframe motions, naokit.sim.getup)")
-    gu.add_argument("--from", dest="side", required=True, help="front or back: the side the robot lies on")
+    gu = s.add_parser("getup", help="get-up trials from the front, back or a side (keyframe motions, naokit.sim.getup)")
+    gu.add_argument("--from", dest="side", required=True, help="front, back, left or right: how the robot is laid down")
     gu.add_argument("--trials", type=cc.int_range(1, 1000), default=10, help="number of trials, seeds S..S+N-1 (default: 10)")
     gu.add_argument("--seed", type=cc.seed, default=1, help="seed of the first trial (default: 1)")
     gu.add_argument("--json", action="store_true", help="print one JSON object")

@@ -1,23 +1,23 @@
-"""Get-up trials in the MuJoCo simulator: the robot lies on its front or back and stands up
-with the keyframe get-up of `naokit.motion.getup`, driven through the `Robot` port.
+"""Get-up trials in the MuJoCo simulator: the robot lies on its front, back or a side and stands
+up with the keyframe get-up of `naokit.motion.getup`, driven through the `Robot` port.
 
 `run_getup(side, trials, seed=1, realism=None) -> GetupResult` with `successes`,
 `median_time_s` and per-trial `GetupTrial`s. Trial k uses seed `seed + k`; from it come:
 the lying pose (heading uniform in [-180, 180) deg, roll +-10 deg and pitch +-8 deg around
-lying flat, joint angles of the lying posture +-6 deg, arms and legs in one of three lying
-postures), the encoder offsets (`Faults.from_seed`, 1 deg) and, under ``--realism
+lying flat or on the side, joint angles of the lying posture +-6 deg, arms and legs in one of three
+lying postures - two on a side), the encoder offsets (`Faults.from_seed`, 1 deg) and, under ``--realism
 realistic``, the physical variation of `naokit.sim.realism` (turf friction and compliance,
 gear friction, battery, sensor noise).
 
 A trial: the robot is dropped 2 cm above the floor in the lying pose and settles softly for
-1 s; then `GetUp` (the side from the IMU, as on the robot; from the back it rolls onto the front
-first; a motion that ends with the robot still lying is tried again, 3 attempts in all) plays
-its key frames; afterwards the robot holds
-walkingStand. Success: the torso is upright (tilt < `UPRIGHT_TILT_DEG`) with the torso origin
+1 s (on a side it may roll onto its back or front meanwhile); then `GetUp` (the state from the IMU
+and FSRs, as on the robot, and whatever state a motion ends in: front, back, a side, sitting -
+bounded attempts and recoveries) plays its key frames; afterwards the robot holds walkingStand. Success: the torso is upright (tilt < `UPRIGHT_TILT_DEG`) with the torso origin
 above `UPRIGHT_HEIGHT` within `TIMEOUT_S` of the start, and stays so for `HOLD_S` seconds.
 `time_s` = from the start of the motion until it was upright (the start of the 2 s hold).
 The key frames were tuned on seeds 1-30 and 101-120 (the rock-back variants on 101-114, the
-back motion on 1-12); benchmarks use other seeds (201..).
+back motion on 1-12, the side rolls on 1-10, the engine checked on 1-40); benchmarks use other
+seeds (201..). `trial_job`/`fall_job` run one trial as an executor job (`naokit.executor`).
 
 `fall_trial(direction, guarded, seed)`: a standing robot pushed over (25 N for 0.3 s, +-15 deg
 around the direction), with or without the `naokit.motion.fall.FallGuard`; reports whether
@@ -35,7 +35,7 @@ import mujoco
 import numpy as np
 
 from naokit.errors import InputError
-from naokit.motion.getup import SIDES, GetUp
+from naokit.motion.getup import LYING, GetUp
 from naokit.motion.keyframes import pose
 from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
 from naokit.robot.postures import posture
@@ -60,6 +60,11 @@ _LYING = {
     "back": [pose((0, 20), (90, 10, -90, -10, 0, 0), (0, 0, 0, 0, 0, 0)),
              pose((0, 20), (110, 40, 0, -10, 0, 0), (0, 5, -10, 10, 0, 0)),
              pose((0, 20), (70, 40, -60, -60, 0, 0), (-10, 10, -20, 30, 10, 0))],
+    # on a side: legs bent / the side fall's protective posture - the two of six postures tried that most
+    # often stay on the side (5/12 each on seeds 1-6; the NAO is unstable on a side and often rolls onto
+    # its back or front while it settles: the trial goes on from there)
+    "side": [pose((0, 0), (90, 10, -90, -10, 0, 0), (0, 0, -60, 90, -30, 0)),
+             pose((0, -10), (90, 30, -90, -30, 0, 0), (0, 0, -30, 60, -30, 0))],
 }
 
 
@@ -71,7 +76,12 @@ class GetupTrial:
     yaw_deg: float
     final_tilt_deg: float
     final_height_m: float
-    detected: str | None  # the side GetUp read from the IMU
+    detected: str | None  # the state GetUp read at the start (front, back, left, right, sitting)
+    attempts: int = 0  # front/back get-up attempts started
+    side_rolls: int = 0  # recoveries from lying on a side (roll onto the front)
+    sit_ups: int = 0  # recoveries from sitting (the tip forwards again)
+    aborts: int = 0  # motions aborted by an abort gate (then a safe fall)
+    motions: list[str] = field(default_factory=list)  # the motions played, in order
 
 
 @dataclass
@@ -94,8 +104,13 @@ def lay_down(robot: SimRobot, side: str, rng: np.random.Generator, x: float = 0.
     """Put `robot` lying on `side` at (x, y) in a seeded lying pose; returns the heading [rad]."""
     yaw = float(rng.uniform(-math.pi, math.pi))
     roll = math.radians(float(rng.uniform(-10, 10)))
-    pitch = math.radians(90.0 + float(rng.uniform(-8, 8))) * (1.0 if side == "front" else -1.0)
-    q = _LYING[side][int(rng.integers(len(_LYING[side])))] + np.radians(rng.uniform(-6, 6, len(JOINT_NAMES)))
+    if side in ("front", "back"):
+        pitch = math.radians(90.0 + float(rng.uniform(-8, 8))) * (1.0 if side == "front" else -1.0)
+    else:  # on its left or right side: rolled by -90 / +90 deg (+-10), pitch +-8 deg
+        pitch = math.radians(float(rng.uniform(-8, 8)))
+        roll += math.radians(90.0) * (1.0 if side == "right" else -1.0)
+    postures = _LYING[side if side in ("front", "back") else "side"]
+    q = postures[int(rng.integers(len(postures)))] + np.radians(rng.uniform(-6, 6, len(JOINT_NAMES)))
     lo, hi = robot._desc.limits()
     q = np.clip(q, lo, hi)
     q[JOINT_INDEX["RHipYawPitch"]] = q[JOINT_INDEX["LHipYawPitch"]]
@@ -175,23 +190,40 @@ def run_trial(side: str, seed: int, realism: Realism | None = None, on_cycle=Non
     ok = up_at is not None and held >= hold_n
     return GetupTrial(seed, ok, round(up_at, 3) if ok else None, round(math.degrees(yaw), 1),
                       round(math.degrees(robot.torso_tilt()), 2), round(float(robot.true_pose_torso_to_world()[2, 3]), 4),
-                      getup.first_side)
+                      getup.first_side, getup.attempts, getup.side_rolls, getup.sit_ups, getup.aborts, list(getup.history))
+
+
+def check_start(side: str, trials: int) -> None:
+    if side not in LYING:
+        raise InputError(f"--from: expected one of {', '.join(LYING)}, got {side!r}")
+    if not 1 <= int(trials) <= MAX_TRIALS:
+        raise InputError(f"--trials: expected 1..{MAX_TRIALS}, got {trials}")
 
 
 def run_getup(side: str, trials: int, seed: int = 1, realism: Realism | None = None, progress=None) -> GetupResult:
-    if side not in SIDES:
-        raise InputError(f"--from: expected one of {', '.join(SIDES)}, got {side!r}")
-    if not 1 <= int(trials) <= MAX_TRIALS:
-        raise InputError(f"--trials: expected 1..{MAX_TRIALS}, got {trials}")
+    check_start(side, trials)
     runs = []
     for k in range(int(trials)):
         runs.append(run_trial(side, seed + k, realism))
         if progress is not None:
             progress(runs[-1])
+    return summarize(side, runs, seed, (realism or current_realism()).profile)
+
+
+def summarize(side: str, runs: list[GetupTrial], seed: int, profile: str) -> GetupResult:
     times = [r.time_s for r in runs if r.success]
-    prof = (realism or current_realism()).profile
     return GetupResult(side, len(runs), sum(r.success for r in runs),
-                       round(statistics.median(times), 3) if times else None, seed, prof, runs)
+                       round(statistics.median(times), 3) if times else None, seed, profile, runs)
+
+
+def trial_job(side: str, seed: int, profile: str) -> dict:
+    """One get-up trial as an executor job (`naokit.executor`): the trial's fields as a dict."""
+    return asdict(run_trial(side, seed, Realism(profile)))
+
+
+def fall_job(direction: str, guarded: bool, seed: int, profile: str) -> dict:
+    """One pushed fall as an executor job: the `FallTrial`'s fields as a dict."""
+    return asdict(fall_trial(direction, guarded, seed, realism=Realism(profile)))
 
 
 @dataclass
