@@ -94,3 +94,13 @@ def test_stop_below_ends_a_motion_while_the_body_pitch_is_below_it_and_never_abo
             r.step()
         assert p.gate_failed is ended and p.done and not p.aborted
         assert p.elapsed == pytest.approx(0.01 if ended else 0.5, abs=0.005)
+
+
+@pytest.mark.slow
+def test_full_trials_from_a_side_roll_over_and_stand_on_tuning_seeds():
+    from naokit.sim.getup import run_trial
+
+    for side in ("left", "right"):
+        t = run_trial(side, 2, Realism("realistic"))  # tuning seed 2: still on its side when the get-up begins
+        assert t.detected == side and t.side_rolls == 1 and t.motions[:2] == [side, "front"]
+        assert t.success and t.final_tilt_deg < 10.0
