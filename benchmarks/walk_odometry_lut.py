@@ -15,6 +15,13 @@ systematic error is small against the scatter, halving is out of reach), compare
 6, ... survey walks), and correlates the corrected error with what the table does not index
 (achieved speed, duration, true heading change).
 
+The same walks also carry the engine's default odometry, whose rotation comes from the gyro
+(`naokit.walk.odometry_gyro`: yaw rate about the vertical, zero-rate bias estimated at the
+standstill before each walk): tables `rotation_summary` / `rotation` put the report's odometry,
+its table, the gyro rotation, the gyro with its own table (built from the survey walks' gyro
+errors) and the cause corrected side by side; `r gyro` is the gyro error's correlation with the
+walk's true heading change (the turn the legs do not see).
+
 `--cache FILE` keeps each finished robot's walks (JSON lines) and reuses them when the same
 command runs again, so an interrupted run resumes.
 
@@ -35,6 +42,7 @@ from naokit.executor import add_executor_options
 from naokit.sim.realism import add_arguments, context_from_args, from_args
 from naokit.walk.bench import run_on_executor
 from naokit.walk.odometry_experiment import (
+    GYRO,
     HELDOUT_RUN_SEED,
     correlations,
     heldout_walks,
@@ -79,7 +87,7 @@ def options(ap) -> None:
 
 
 def _key(a, robot: int) -> dict:
-    return {"robot": robot, "speeds": a.speeds, "runs": a.runs, "survey_runs": a.survey_runs,
+    return {"records": 2, "robot": robot, "speeds": a.speeds, "runs": a.runs, "survey_runs": a.survey_runs,
             "oracle_runs": a.oracle_runs, "distance": a.distance, "realism": from_args(a).to_json()}
 
 
@@ -149,8 +157,13 @@ def robot_result(a, robot: int, survey: dict, held: dict) -> dict:
     for v, rs in survey.items():
         e = [x for x, _ in pairs(rs)]
         sv[v] = (statistics.fmean(e), statistics.stdev(e) / len(e) ** 0.5) if len(e) > 1 else (None, None)
+    glut = build_lut({v: pairs(rs, GYRO) for v, rs in survey.items()}, robot=f"simulated NAO, seed {robot}",
+                     offsets="factory", rotation="gyro")
+    gyro = {"lut": glut.to_json(), "heldout": judge(glut, held, survey, key=GYRO),
+            "correlations": correlations(glut, held["plain"], GYRO),
+            "fallbacks": sum(r.get("gyro_fallback", False) for d in held.values() for rs in d.values() for r in rs)}
     return {"robot": robot, "lut": lut.to_json(), "heldout": res, "survey_mean_se_deg": sv, "variants_after_deg": variants,
-            "survey_size_after_deg": by_size, "correlations": correlations(lut, held["plain"]),
+            "survey_size_after_deg": by_size, "correlations": correlations(lut, held["plain"]), "gyro": gyro,
             "achieved_speed_mm_s": ach, "walks": {"survey": survey, "heldout": held}}
 
 
@@ -233,6 +246,7 @@ def _report(a, per_robot: list[dict]) -> dict:
                         _r(statistics.median(fs)), _r(statistics.median(ratios)), med("scatter_floor_deg"),
                         med("heading_error_oracle_calibration_deg"), med("heading_error_calibration_deg"),
                         f"{sum(r <= 0.5 for r in ratios)}/{len(ratios)}"])
+    rot_rows, rot_summary = _rotation_tables(per_robot, tuning, fresh)
     sizes = sorted(per_robot[0]["survey_size_after_deg"]) if per_robot else []
     walks = f"{a.survey_runs} survey + {a.runs} held-out walks per speed and robot"
     for p in per_robot:  # keys to strings for strict JSON
@@ -251,6 +265,21 @@ def _report(a, per_robot: list[dict]) -> dict:
         # about 1 when the survey and held-out walks differ by chance only
         "survey_heldout_rms_z": _r((statistics.fmean([z * z for z in zs])) ** 0.5) if zs else None,
         "tables": [
+            {"name": "rotation_summary", "title": f"Heading error after {a.distance / 1000:.0f} m on held-out walks, "
+                                                  "medians over the robots: the report's odometry (rotation from the "
+                                                  "legs), its table, the rotation from the gyro (the default), and the "
+                                                  "cause corrected",
+             "columns": ["robots", "seeds", "odometry (legs) [deg]", "+ table [deg]", "gyro rotation [deg]",
+                         "gyro + table [deg]", "true offsets as calibration [deg]",
+                         f"legs calibration ({a.legs_method}) [deg]", "table / odometry", "gyro / odometry",
+                         "table halved", "gyro halved"], "rows": rot_summary},
+            {"name": "rotation", "title": "Per robot: the same walks, each odometry's mean |heading error| [deg] "
+                                          "(r = within-speed correlation of the error with the walk's true heading "
+                                          "change: the turn the odometry does not see)",
+             "columns": ["robot seed", "case", "odometry (legs)", "+ table", "gyro rotation", "gyro + table",
+                         "true offsets as calibration", f"legs calibration ({a.legs_method})",
+                         f"gyro, legs calibration ({a.legs_method})", "r legs + table", "r gyro",
+                         "gyro fallbacks"], "rows": rot_rows},
             {"name": "heading", "title": f"Odometry heading error after {a.distance / 1000:.0f} m on held-out walks "
                                          f"({walks}; {a.oracle_runs} calibrated): table vs correcting the cause",
              "columns": ["robot seed", "without table [deg]", "with table [deg]", "true offsets as calibration [deg]",
@@ -275,6 +304,40 @@ def _report(a, per_robot: list[dict]) -> dict:
                          "achieved speed survey, held-out [mm/s] per speed"], "rows": terms},
         ],
     }
+
+
+def _rotation_tables(per_robot: list[dict], tuning: list[dict], fresh: list[dict]) -> tuple[list, list]:
+    """The rotation comparison: per robot, and medians per group (hard cases apart)."""
+    def cols(p):
+        h, g = p["heldout"], p["gyro"]["heldout"]
+        return (h["heading_error_before_deg"], h["heading_error_after_deg"], g["heading_error_before_deg"],
+                g["heading_error_after_deg"], h.get("heading_error_oracle_calibration_deg"),
+                h.get("heading_error_calibration_deg"), g.get("heading_error_calibration_deg"))
+
+    rows = []
+    for p in per_robot:
+        c = cols(p)
+        rows.append([p["robot"], "hard" if p["hard"] else "easy"] + [_r(x) for x in c]
+                    + [_r(p["correlations"]["true_heading_change_deg"]),
+                       _r(p["gyro"]["correlations"]["true_heading_change_deg"]), p["gyro"]["fallbacks"]])
+    summary = []
+    for name, group in (("held-out robots, easy (best ratio <= 0.5)", [p for p in fresh if not p["hard"]]),
+                        ("held-out robots, hard (best ratio > 0.5)", [p for p in fresh if p["hard"]]),
+                        ("held-out robots, all", fresh), ("tuning robots", tuning)):
+        if not group:
+            continue
+        cs = [cols(p) for p in group]
+
+        def med(i, cs=cs):
+            v = [c[i] for c in cs if c[i] is not None]
+            return _r(statistics.median(v)) if v else None
+
+        rt = [c[1] / c[0] for c in cs if c[0] and c[1] is not None]
+        rg = [c[2] / c[0] for c in cs if c[0] and c[2] is not None]
+        summary.append([name, ", ".join(str(p["robot"]) for p in group)] + [med(i) for i in range(6)]
+                       + [_r(statistics.median(rt)) if rt else None, _r(statistics.median(rg)) if rg else None,
+                          f"{sum(r <= 0.5 for r in rt)}/{len(rt)}", f"{sum(r <= 0.5 for r in rg)}/{len(rg)}"])
+    return rows, summary
 
 
 def _main(a, progress) -> dict:

@@ -134,12 +134,18 @@ def test_survey_with_every_walk_fallen_builds_nothing():
 
 @pytest.mark.slow
 def test_table_from_survey_halves_the_heading_error_on_heldout_walks(tmp_path, capsys):
-    f = tmp_path / "lut.json"
-    assert main(["walk", "odometry", "--speeds", "150", "--runs", "2", "--seed", "3", "--out", str(f), "--json"]) == 0
-    capsys.readouterr()
+    f = tmp_path / "lut.json"  # the report's table: for the odometry whose rotation comes from the legs
+    assert main(["walk", "odometry", "--speeds", "150", "--runs", "2", "--seed", "3", "--out", str(f), "--rotation", "legs",
+                 "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["rotation"] == "legs"
     assert main(["walk", "odometry", "--speeds", "150", "--runs", "2", "--seed", "3", "--apply-lut", str(f), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
+    assert out["rotation"] == "legs" and out["heading_error_legs_deg"] == out["heading_error_before_deg"]
     assert out["heading_error_after_deg"] <= 0.5 * out["heading_error_before_deg"]
+    # the rotation from the gyro on the same walks sees the turn: below the legs' without any table
+    assert out["heading_error_gyro_deg"] < 0.5 * out["heading_error_before_deg"]
+    assert main(["walk", "odometry", "--speeds", "150", "--runs", "1", "--apply-lut", str(f), "--rotation", "gyro"]) == 2
+    assert "corrects the legs odometry" in capsys.readouterr().err
     # the cause corrected (true offsets as calibration) on the same held-out seeds also beats no correction
     assert out["heading_error_oracle_calibration_deg"] < out["heading_error_before_deg"]
     assert out["scatter_floor_deg"] <= out["heading_error_before_deg"]
@@ -199,7 +205,9 @@ def test_benchmark_report_puts_a_robot_with_bias_below_its_scatter_among_the_har
     def recs(bias, sigma, n, v):
         return [{"heading_error_deg": float(bias + rng.normal(0, sigma)), "odometry_distance_m": 1.0,
                  "achieved_speed_mm_s": 0.8 * v + float(rng.normal(0, 3)), "duration_s": 1000.0 / v + 4.0,
-                 "true_heading_change_deg": 0.0, "deviation_deg_per_mm": 0.003, "fell": False} for _ in range(n)]
+                 "true_heading_change_deg": 0.0, "deviation_deg_per_mm": 0.003, "fell": False,
+                 # the gyro rotation: no bias, a quarter of the legs' scatter
+                 "gyro_heading_error_deg": float(rng.normal(0, 0.5)), "gyro_fallback": False} for _ in range(n)]
 
     a = argparse.Namespace(robots=[11, 12], speeds=[100, 300], runs=40, survey_runs=40, oracle_runs=10, distance=1000.0,
                            tuning_robots=[], legs_method="sensors", legs_runs=0, realism="realistic",
@@ -224,6 +232,18 @@ def test_benchmark_report_puts_a_robot_with_bias_below_its_scatter_among_the_har
     assert summary["held-out robots, easy (best ratio <= 0.5)"][1] == "11"
     assert summary["held-out robots, hard (best ratio > 0.5)"][1] == "12"
     assert 0.3 < res["survey_heldout_rms_z"] < 2.0  # same distribution: differences are chance
+    # the rotation tables: the gyro's error is E|N(0, 0.5)| on both robots, below what the table leaves
+    rc = tables["rotation"]["columns"]
+    rot = {r[0]: dict(zip(rc, r, strict=True)) for r in tables["rotation"]["rows"]}
+    for robot in (11, 12):
+        assert rot[robot]["gyro rotation"] == pytest.approx(stats.foldnorm(0.0, scale=0.5).mean(), rel=0.2)
+        assert rot[robot]["gyro rotation"] < rot[robot]["+ table"]
+        assert rot[robot]["odometry (legs)"] == rows[robot]["without table [deg]"]
+        assert rot[robot]["gyro fallbacks"] == 0
+    sc = tables["rotation_summary"]["columns"]
+    hard = dict(zip(sc, {r[0]: r for r in tables["rotation_summary"]["rows"]}["held-out robots, hard (best ratio > 0.5)"],
+                    strict=True))
+    assert hard["table halved"] == "0/1" and hard["gyro halved"] == "1/1"
 
 
 def test_cli_model_without_out_is_a_clear_error(tmp_path, capsys):

@@ -48,6 +48,10 @@ def register(sub) -> None:
     o.add_argument("--model", choices=["auto", "speed", "linear", "constant"], default=None,
                    help="with --out: the table's fit over the survey walks: auto (default: the fit with the smallest "
                         "leave-one-out error), speed (the report's mean per speed), linear in speed, constant")
+    o.add_argument("--rotation", choices=["gyro", "legs"], default=None,
+                   help="with --out: the odometry the table is built for: gyro (default: the engine's odometry, rotation "
+                        "from the bias-corrected gyro) or legs (the report's, rotation from the joint angles); with "
+                        "--apply-lut: must match the table's (default: the table's)")
     _common(o)
     add_realism_args(o)
     o.set_defaults(func=_odometry)
@@ -179,6 +183,9 @@ def _odometry(args) -> int:
         raise InputError("--out builds a table, --apply-lut evaluates one: give one of them")
     if args.model and not args.out:
         raise InputError("--model chooses the fit of a table being built: it needs --out FILE")
+    if args.rotation and not (args.out or args.apply_lut):
+        raise InputError("--rotation chooses the odometry of a table: it needs --out FILE or --apply-lut FILE "
+                         "(the survey prints the report's odometry, rotation from the legs)")
     if args.apply_lut:
         return _odometry_apply(args, speeds)
     if args.out:
@@ -202,7 +209,7 @@ def _odometry(args) -> int:
 def _odometry_build(args, speeds) -> int:
     from pathlib import Path
 
-    from naokit.walk.odometry_experiment import pairs, survey_walks
+    from naokit.walk.odometry_experiment import ROTATION_KEYS, pairs, survey_walks
     from naokit.walk.odometry_lut import build_lut
 
     out = Path(args.out)
@@ -210,11 +217,13 @@ def _odometry_build(args, speeds) -> int:
         raise InputError(f"--out {args.out}: not a writable file path (does the folder exist?)")
     survey = survey_walks(speeds, args.runs, args.distance, args.offsets, args.seed, _load(args), args.calibration)
     falls = sum(r["fell"] for rs in survey.values() for r in rs)
-    lut = build_lut({v: pairs(rs) for v, rs in survey.items()}, robot=f"simulated NAO, seed {args.seed}",
-                    offsets=args.offsets, model=args.model or "auto")
+    rotation = args.rotation or "gyro"
+    lut = build_lut({v: pairs(rs, ROTATION_KEYS[rotation]) for v, rs in survey.items()},
+                    robot=f"simulated NAO, seed {args.seed}", offsets=args.offsets, model=args.model or "auto",
+                    rotation=rotation)
     lut.save(out)
     lines = [f"odometry correction table ({args.runs} survey walks of {args.distance:.0f} mm per speed, robot seed "
-             f"{args.seed}, offsets {args.offsets}; {falls} falls; fit {lut.model}) -> {out}",
+             f"{args.seed}, offsets {args.offsets}; {falls} falls; fit {lut.model}; odometry rotation {rotation}) -> {out}",
              f"{'speed [mm/s]':>12} {'heading error [deg/m]':>22} {'se':>6} {'std':>6} {'runs':>5}"]
     lines += [f"{r.speed_mm_s:12.0f} {r.heading_error_deg_per_m:22.2f} {r.se_deg_per_m:6.2f} {r.std_deg_per_m:6.2f} {r.runs:5d}"
               for r in lut.rows]
@@ -225,12 +234,21 @@ def _odometry_build(args, speeds) -> int:
 
 
 def _odometry_apply(args, speeds) -> int:
-    from naokit.walk.odometry_experiment import HELDOUT_RUN_SEED, heldout_walks, judge
+    from naokit.walk.odometry_experiment import (
+        HELDOUT_RUN_SEED,
+        ROTATION_KEYS,
+        heldout_walks,
+        judge,
+    )
     from naokit.walk.odometry_lut import load_lut
 
     lut = load_lut(args.apply_lut)  # a broken table fails here, before any walk
+    if args.rotation and args.rotation != lut.rotation:
+        raise InputError(f"--apply-lut {args.apply_lut}: the table corrects the {lut.rotation} odometry, "
+                         f"not --rotation {args.rotation}")
     res = judge(lut, heldout_walks(speeds, args.runs, args.distance, args.offsets, args.seed, _load(args),
-                                   args.calibration))
+                                   args.calibration), key=ROTATION_KEYS[lut.rotation])
+    res["rotation"] = lut.rotation
     res.update({"heldout_run_seed": args.seed + HELDOUT_RUN_SEED, "robot_seed": args.seed, "offsets": args.offsets,
                 "distance_mm": args.distance})
     res["realism"] = current_realism().to_json()
@@ -239,8 +257,8 @@ def _odometry_apply(args, speeds) -> int:
     def f(x):
         return f"{x:8.2f}" if x is not None else f"{'-':>8}"
 
-    lines = [f"odometry table {args.apply_lut} on held-out walks ({args.runs} x {args.distance:.0f} mm per speed, same robot, "
-             f"run seed {res['heldout_run_seed']}): mean |heading error| [deg]",
+    lines = [f"odometry table {args.apply_lut} ({lut.rotation} odometry) on held-out walks ({args.runs} x {args.distance:.0f} "
+             f"mm per speed, same robot, run seed {res['heldout_run_seed']}): mean |heading error| [deg]",
              f"{'speed':>6} {'before':>8} {'after':>8} {'offsets fixed':>13}" + ("  calibration" if args.calibration else "")]
     for r in res["speeds"]:
         lines.append(f"{r['speed_mm_s']:6.0f} {f(r['heading_error_before_deg'])} {f(r['heading_error_after_deg'])} "
@@ -252,6 +270,8 @@ def _odometry_apply(args, speeds) -> int:
         lines.append(f"systematic part (rms of the per-speed mean error) {res['systematic_before_deg']:.2f} -> "
                      f"{res['systematic_after_deg']:.2f} deg (se {res['systematic_after_se_deg']:.2f}); scatter floor "
                      f"{res['scatter_floor_deg']:.2f} deg (no per-speed table gets below it)")
+    lines.append(f"the same walks without a table: rotation from the legs (the report's) {f(res['heading_error_legs_deg'])}, "
+                 f"from the gyro (the default) {f(res['heading_error_gyro_deg'])}")
     lines.append("the table corrects the odometry's belief only: the robot still walks the same curve "
                  "(path deviation unchanged); fixing the joint offsets straightens the walk and the odometry")
     emit(res, args.json, "\n".join(lines))

@@ -5,7 +5,8 @@ or a real-robot adapter) in its fixed control cycle `robot.dt`:
 
 1. read the measured joint angles and the IMU; a torso tilt beyond `FALL_TILT` ends the
    walk (`fallen`), the legs are made soft and nothing else is commanded;
-2. odometry from the measured angles and the support foot (`naokit.walk.odometry`);
+2. odometry from the measured angles and the support foot, its rotation from the gyro
+   (`naokit.walk.odometry`, `naokit.walk.odometry_gyro`);
 3. push recovery, two parts: (a) `balance.stepAdjustment`: the capture-point error of
    the body, estimated from the IMU (tilt relative to its running mean plus the gyro rate,
    as a rotation about the stance foot), moves the current swing foot's target if it is on
@@ -98,7 +99,7 @@ class WalkingEngine:
         self.base = posture("walkingStand").angles.copy()  # arms and head
         self.fallen = False
         self.gait: Gait | None = None
-        self.odometry = Odometry(desc=self.desc)
+        self.odometry = Odometry(desc=self.desc, dt=self.dt)
         self.compute_times: list[float] = []
         self._gyro = np.zeros(3)
         self._com_offset = np.array([0.0, 0.0, -0.05])
@@ -187,6 +188,7 @@ class WalkingEngine:
         for _ in range(max(0, int(round(settle_s / self.dt)))):
             self.robot.command(self.nominal, self._stiffness)
             self.robot.step()
+            self.odometry.standstill(self.robot.imu())  # the gyro's zero-rate bias (odometry rotation)
         self._q_cmd = self.nominal.copy()
         self._init_gait()
 
@@ -196,7 +198,7 @@ class WalkingEngine:
         feet = {LEFT: Pose2D(0.0, half, 0.0), RIGHT: Pose2D(0.0, -half, 0.0)}
         com = self._measured_com_standing()
         self.gait = Gait(p, self.dt, feet, com)
-        self.odometry = Odometry(desc=self.desc)
+        self.odometry = self.odometry.restarted()  # keeps the standstill gyro readings
         self._gyro[:] = 0.0
         self._tilt_mean = None
         self._acc_mean = None
@@ -274,7 +276,7 @@ class WalkingEngine:
             self._tilt_mean = tilt.copy()
         self._tilt_mean += (self.dt / TILT_MEAN_TIME) * (tilt - self._tilt_mean)
         support = self._support_for_odometry(frame, self.robot.fsr())
-        self.odometry.update(q_meas, imu.angle_x, imu.angle_y, support)
+        self.odometry.update(q_meas, imu.angle_x, imu.angle_y, support, imu.gyro)
         if p.balance.impulseRecovery:
             self._impulse_recovery(frame, q_meas, imu)
         if p.balance.stepAdjustment:

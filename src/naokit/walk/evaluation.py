@@ -13,7 +13,10 @@ report's repetitions. A fall ends the run cleanly (`fell: true`).
 
 Odometry per run: the engine's odometry (measured joint angles + support foot) compared
 with the ground truth over the same walk: distance error [%] of the travelled displacement
-and heading error [deg] (odometry heading change minus true heading change).
+and heading error [deg] (odometry heading change minus true heading change) of the report's
+odometry (rotation from the legs, `Odometry.legs`), and `odometry_gyro_heading_error_deg` of
+the engine's default odometry pose (rotation from the gyro, `naokit.walk.odometry_gyro`; None
+when the gyro had no standstill bias and fell back to the legs).
 
 `odometry_survey(...)`: the report's 4.1 experiment - walk 1 m straight at 50/100/150/200
 mm/s, several runs each, and report the rotation (heading) error statistics per speed as in
@@ -54,6 +57,7 @@ class WalkRun:
     path_mm: list[list[float]] = field(default_factory=list, repr=False)
     odometry_distance_m: float = 0.0  # distance the odometry measured
     true_heading_change_deg: float = 0.0  # ground truth, start to end
+    odometry_gyro_heading_error_deg: float | None = None  # the same, rotation from the gyro (odometry_gyro)
 
     def to_json(self) -> dict:
         d = asdict(self)
@@ -112,7 +116,7 @@ def walk_straight_once(robot, params: WalkParams, speed: float, distance: float,
     req = engine.set_speed(speed, 0.0, 0.0)
     every = max(1, int(round(1.0 / (TRACK_RATE_HZ * engine.dt))))
     track = [gt0[:2].copy()]
-    odo0 = engine.odometry.torso
+    odo0, gyro0 = engine.odometry.legs, engine.odometry.gyro_pose  # the report's (legs) and the gyro's rotation
     timeout_s = timeout_s if timeout_s is not None else 2.0 * distance / max(abs(req.vx), 1e-3) + 6.0
     n_max = int(round(timeout_s / engine.dt))
     k = 0
@@ -142,17 +146,19 @@ def walk_straight_once(robot, params: WalkParams, speed: float, distance: float,
     pts_mm = np.array(track) * 1000.0
     dev = path_deviation(pts_mm[0], pts_mm[-1], path_length(pts_mm), heading)
     # odometry vs ground truth in the start frames
-    odo1 = engine.odometry.torso
+    odo1 = engine.odometry.legs
     true_d = float(np.linalg.norm(gt1[:2] - gt0[:2]))
     odo_d = math.hypot(odo1.x - odo0.x, odo1.y - odo0.y)
     dist_err = 100.0 * abs(odo_d - true_d) / true_d if true_d > 1e-3 else 0.0
     head_err = math.degrees(wrap((odo1.theta - odo0.theta) - wrap(gt1[2] - gt0[2])))
+    gyro_err = math.degrees(wrap((engine.odometry.gyro_pose.theta - gyro0.theta) - wrap(gt1[2] - gt0[2])))
     dur = k * engine.dt
     run = WalkRun([round(dev.start_mm[0], 1), round(dev.start_mm[1], 1)],
                   [round(dev.end_mm[0], 1), round(dev.end_mm[1], 1)],
                   round(dev.length_mm, 2), dev.deviation_deg, dev.deviation_deg_per_mm,
                   bool(engine.fallen), dur, 1000.0 * true_d / dur if dur > 0 else 0.0,
-                  dist_err, head_err, pts_mm.round(1).tolist(), odo_d, math.degrees(wrap(gt1[2] - gt0[2])))
+                  dist_err, head_err, pts_mm.round(1).tolist(), odo_d, math.degrees(wrap(gt1[2] - gt0[2])),
+                  gyro_err if engine.odometry.gyro.ready else None)
     return run, req.clipped
 
 

@@ -10,8 +10,10 @@ seed + `HELDOUT_RUN_SEED` (their noise streams, start jitter and per-run realism
 the robot - its encoder offsets - is the same). The first k walks of an n-walk call are the
 walks of a k-walk call (the plan is drawn in order), so a survey can be cut down afterwards.
 
-A walk's record (`walk_record`): heading error [deg], odometry distance [m], achieved speed
-[mm/s], duration [s], true heading change [deg], path deviation [deg/mm], fell.
+A walk's record (`walk_record`): heading error [deg] of the report's odometry (rotation from
+the legs) and of the gyro rotation (`naokit.walk.odometry_gyro`, the same walk; `gyro_fallback`:
+no standstill bias, the legs' rotation used), odometry distance [m], achieved speed [mm/s],
+duration [s], true heading change [deg], path deviation [deg/mm], fell.
 """
 
 from __future__ import annotations
@@ -23,8 +25,16 @@ HELDOUT_RUN_SEED = 10_000  # held-out walks of the same robot use run seed robot
 PENALTY_MARK_MM = (-3200.0, 0.0)
 
 
+LEGS, GYRO = "heading_error_deg", "gyro_heading_error_deg"  # a record's error keys per odometry rotation
+ROTATION_KEYS = {"legs": LEGS, "gyro": GYRO}
+
+
 def walk_record(r) -> dict:
+    gyro = r.odometry_gyro_heading_error_deg
     return {"heading_error_deg": r.odometry_heading_error_deg, "odometry_distance_m": r.odometry_distance_m,
+            # the gyro rotation's error; without a standstill bias it fell back to the legs' (gyro_fallback)
+            "gyro_heading_error_deg": r.odometry_heading_error_deg if gyro is None else gyro,
+            "gyro_fallback": gyro is None,
             "achieved_speed_mm_s": r.achieved_speed_mm_s, "duration_s": r.duration_s,
             "true_heading_change_deg": r.true_heading_change_deg, "deviation_deg_per_mm": r.deviation_deg_per_mm,
             "fell": bool(r.fell)}
@@ -39,9 +49,10 @@ def walks(speed_mm_s: float, runs: int, distance_mm: float, offsets: str, seed: 
     return [walk_record(r) for r in res.runs]
 
 
-def pairs(records: list[dict]) -> list[tuple[float, float]]:
-    """(heading error, odometry distance) of the walks that did not fall (what a table uses)."""
-    return [(r["heading_error_deg"], r["odometry_distance_m"]) for r in records if not r["fell"]]
+def pairs(records: list[dict], key: str = LEGS) -> list[tuple[float, float]]:
+    """(heading error, odometry distance) of the walks that did not fall (what a table uses);
+    `key` the odometry rotation's error (LEGS: the report's, GYRO)."""
+    return [(r[key], r["odometry_distance_m"]) for r in records if not r["fell"]]
 
 
 def survey_walks(speeds_mm_s, runs: int, distance_mm: float, offsets: str, seed: int, params=None,
@@ -80,16 +91,21 @@ def heldout_walks(speeds_mm_s, runs: int, distance_mm: float, offsets: str, seed
 
 
 def _mean_abs(records: list[dict], key: str) -> float | None:
-    ok = [abs(r[key]) for r in records if not r["fell"]]
+    ok = [abs(r[key]) for r in records if not r["fell"] and r.get(key) is not None]
     return sum(ok) / len(ok) if ok else None
 
 
-def judge(lut: OdometryLut, held: dict[str, dict[float, list[dict]]], survey: dict[float, list[dict]] | None = None) -> dict:
+def judge(lut: OdometryLut, held: dict[str, dict[float, list[dict]]], survey: dict[float, list[dict]] | None = None,
+          key: str = LEGS) -> dict:
     """The `--apply-lut` result: `evaluate` on the plain held-out walks, plus per speed and
     overall the path deviation and the cause corrected (oracle / calibration file), falls,
-    and (given the survey) the best ratio a perfect table could reach (`best_ratio`)."""
+    and (given the survey) the best ratio a perfect table could reach (`best_ratio`); `key` the
+    odometry rotation whose error is judged (LEGS or GYRO), the other one's mean |error| on the
+    same walks is added as `heading_error_legs_deg` / `heading_error_gyro_deg`."""
     plain = held["plain"]
-    res = evaluate(lut, {v: pairs(rs) for v, rs in plain.items()})
+    res = evaluate(lut, {v: pairs(rs, key) for v, rs in plain.items()})
+    for rot, k in ROTATION_KEYS.items():
+        res[f"heading_error_{rot}_deg"] = _mean_abs([r for rs in plain.values() for r in rs], k)
     falls = 0
     by_speed = {r["speed_mm_s"]: r for r in res["speeds"]}
     for v, rs in plain.items():
@@ -99,21 +115,21 @@ def judge(lut: OdometryLut, held: dict[str, dict[float, list[dict]]], survey: di
         falls += row["falls"]
         for label in ("oracle", "calibration"):
             if label in held:
-                row[f"heading_error_{label}_deg"] = _mean_abs(held[label][v], "heading_error_deg")
+                row[f"heading_error_{label}_deg"] = _mean_abs(held[label][v], key)
                 row[f"path_deviation_{label}_deg_per_mm"] = _mean_abs(held[label][v], "deviation_deg_per_mm")
                 falls += sum(r["fell"] for r in held[label][v])
     for label in ("oracle", "calibration"):
         if label in held:
             allr = [r for rs in held[label].values() for r in rs]
             res[f"heading_error_{label}_calibration_deg" if label == "oracle" else "heading_error_calibration_deg"] = \
-                _mean_abs(allr, "heading_error_deg")
+                _mean_abs(allr, key)
     res["falls"] = falls
     if survey is not None:
-        res["best_ratio_from_survey"] = best_ratio({v: pairs(rs) for v, rs in survey.items()})
+        res["best_ratio_from_survey"] = best_ratio({v: pairs(rs, key) for v, rs in survey.items()})
     return res
 
 
-def correlations(lut: OdometryLut, plain: dict[float, list[dict]]) -> dict:
+def correlations(lut: OdometryLut, plain: dict[float, list[dict]], key: str = LEGS) -> dict:
     """Is any of the corrected error explained by a per-walk quantity the table does not index?
     Pearson r, pooled within speeds (each quantity and the corrected error minus their speed's
     mean), of the corrected heading error with the achieved speed, the duration and the true
@@ -125,7 +141,7 @@ def correlations(lut: OdometryLut, plain: dict[float, list[dict]]) -> dict:
         ok = [r for r in rs if not r["fell"]]
         if len(ok) < 3:
             continue
-        e = [lut.corrected_heading_error(r["heading_error_deg"], v, r["odometry_distance_m"]) for r in ok]
+        e = [lut.corrected_heading_error(r[key], v, r["odometry_distance_m"]) for r in ok]
         me = sum(e) / len(e)
         ys += [x - me for x in e]
         for k in keys:

@@ -7,7 +7,7 @@ table is built and applied, to show what it does and does not do.
 Table (JSON, written by `naokit walk odometry --out FILE`)::
 
     {"format": "naokit-odometry-lut", "version": 1, "robot": "...", "offsets": "...",
-     "model": "constant", "cv_rmse_deg_per_m": {"speed": 3.1, "linear": 3.0, "constant": 2.9},
+     "rotation": "legs", "model": "constant", "cv_rmse_deg_per_m": {"speed": 3.1, "linear": 3.0, "constant": 2.9},
      "rows": [{"mode": "forward", "speed_mm_s": 150.0, "heading_error_deg_per_m": -2.1,
                "std_deg_per_m": 0.3, "se_deg_per_m": 0.1, "runs": 5}, ...]}
 
@@ -20,7 +20,10 @@ with the smallest leave-one-out prediction error on the survey walks themselves 
 predicted from the others), so pooling is used exactly when the speeds do not differ by more
 than their scatter shows. `std_deg_per_m` is the scatter of that speed's walks,
 `se_deg_per_m` the standard error of the row value. Only `heading_error_deg_per_m` and
-`speed_mm_s` are needed to apply a table; the other keys are information.
+`speed_mm_s` are needed to apply a table; the other keys are information, but for `rotation`:
+the odometry the table was built for and corrects, "legs" (the report's: rotation from the joint
+angles; the default when the key is missing) or "gyro" (rotation from the gyro,
+`naokit.walk.odometry_gyro`).
 Correction: over a walk at speed v that the odometry measured as d metres long, the odometry
 heading is reduced by rate(v) x d; rate(v) is interpolated linearly between the rows and held
 constant beyond the first and the last (`extrapolated` says so).
@@ -51,6 +54,7 @@ FORMAT = "naokit-odometry-lut"
 VERSION = 1
 MODES = ("forward", "sideways", "turn")
 MODELS = ("auto", "speed", "linear", "constant")
+ROTATIONS = ("legs", "gyro")  # the odometry a table corrects (its rotation's source)
 MIN_DISTANCE_M = 0.05  # survey walks shorter than this (odometry distance) are left out
 
 
@@ -71,10 +75,11 @@ class OdometryLut:
     offsets: str = ""
     model: str = "speed"
     cv_rmse_deg_per_m: dict = field(default_factory=dict)
+    rotation: str = "legs"  # the odometry it corrects: "legs" (the report's) or "gyro" (odometry_gyro)
 
     def to_json(self) -> dict:
         return {"format": FORMAT, "version": VERSION, "robot": self.robot, "offsets": self.offsets,
-                "model": self.model, "cv_rmse_deg_per_m": self.cv_rmse_deg_per_m,
+                "rotation": self.rotation, "model": self.model, "cv_rmse_deg_per_m": self.cv_rmse_deg_per_m,
                 "rows": [asdict(r) for r in self.rows]}
 
     def save(self, path: str | Path) -> Path:
@@ -165,7 +170,7 @@ def survey_points(survey: dict[float, list[tuple[float, float]]]) -> list[tuple[
 
 
 def build_lut(survey: dict[float, list[tuple[float, float]]], robot: str = "", offsets: str = "",
-              model: str = "auto") -> OdometryLut:
+              model: str = "auto", rotation: str = "legs") -> OdometryLut:
     """Table from survey walks: {speed [mm/s]: [(heading error [deg], odometry distance [m]), ...]};
     `model` auto|speed|linear|constant (see the module docstring)."""
     if model not in MODELS:
@@ -187,7 +192,8 @@ def build_lut(survey: dict[float, list[tuple[float, float]]], robot: str = "", o
     for v in sorted({v for v, _ in pts}):
         rs = [r for u, r in pts if u == v]
         rows.append(LutRow("forward", v, float(predict(v)), _std(rs), len(rs), float(se(v))))
-    return OdometryLut(rows, robot, offsets, model, {m: (round(e, 4) if e is not None else None) for m, e in cv.items()})
+    return OdometryLut(rows, robot, offsets, model, {m: (round(e, 4) if e is not None else None) for m, e in cv.items()},
+                       rotation)
 
 
 # --- judging a table on held-out walks ---------------------------------------------------------
@@ -302,5 +308,8 @@ def load_lut(path: str | Path) -> OdometryLut:
                            int(runs) if isinstance(runs, int) else 0, num("se_deg_per_m")))
     model = data.get("model", "speed")
     cv = data.get("cv_rmse_deg_per_m", {})
+    rotation = data.get("rotation", "legs")
+    if rotation not in ROTATIONS:
+        raise InputError(f"{p}: unknown rotation {rotation!r} (expected one of {', '.join(ROTATIONS)})")
     return OdometryLut(rows, str(data.get("robot", "")), str(data.get("offsets", "")),
-                       model if isinstance(model, str) else "speed", cv if isinstance(cv, dict) else {})
+                       model if isinstance(model, str) else "speed", cv if isinstance(cv, dict) else {}, rotation)
