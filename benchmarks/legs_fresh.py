@@ -1,27 +1,26 @@
-"""The day's leg calibration on fresh robots: the second posture's clamp and reference compared.
+"""The day's leg calibration on fresh robots: the second posture's methods compared.
 
 Per robot (the day's simulated robot of that seed, `naokit.day.robots.SimDayRobot`: its encoder
 offsets N(0, 1 deg), realism as the day's, default realistic): the first posture exactly as the
 day runs it (the current method in the torso-clamped straight template, warm start from the
-sensor method), then from that same result the second posture (the two knee-bend patterns swept
-with the knees bent 60 deg, `naokit.calibrate.run.second_posture`) in four variants:
+sensor method), then from that same result the second posture (knees bent 60 deg,
+`naokit.calibrate.run.second_posture`) in the variants asked for:
 
-- clamp `rigid` / `soft`: the template's clamps as stiff as a metal template
-  (`naokit.sim.bent_template.CLAMP_SOLIMP`) or MuJoCo's default weld softness, under which the
-  clamped chain yields along the two legs' common knee-bend pattern;
-- reference `model` / `robot`: the currents a calibrated robot draws, from the nominal robot
-  model or from a reference robot as varied (battery, motor temperatures, gear play) as the
-  calibrated one.
+- `loads` (the day's default): where the soles unload (FSR) along the legs' opposite and common
+  knee-bend patterns, against calibrated reference robots (`naokit.calibrate.loads`);
+- `soft/robot` (the earlier default) and, by name, `soft/model`, `rigid/robot`, `rigid/model`:
+  the two knee-bend patterns swept with currents matched to a reference robot's ("robot") or the
+  nominal model's ("model"), the clamps MuJoCo's default weld softness ("soft") or as stiff as a
+  metal template ("rigid", `naokit.sim.bent_template.CLAMP_SOLIMP`).
 
-`soft` + `robot` is the day's default (before and after this benchmark); `rigid` + `model` fixed the
-tuning robot but not the fresh ones.
 `--realism-off SOURCE ...` switches realism sources off (how the tuning seed was diagnosed).
 Errors against the injected encoder offsets over ALL 11 leg motors, and along each leg's
 knee-bend pattern (hip -a, knee +2a, ankle -a; unit length), split into the two legs' common
-(symmetric) and opposite (antisymmetric) parts. Tuning seed: 24 (the diagnosis); seeds 25-30 were
-never used while building.
+(symmetric) and opposite (antisymmetric) parts. Tuning seeds: 24 (the clamp/reference diagnosis),
+34 and 35 (the loads method); 25-28 were measured with the earlier default; 36-41 were never used
+while building.
 
-    naokit bench legs_fresh --args="--seeds 25 26 27 28 29 30 --jobs 2"
+    naokit bench legs_fresh --args="--seeds 36 37 38 39 40 41 --jobs 2"
 """
 
 from __future__ import annotations
@@ -35,11 +34,16 @@ from naokit import cli_common as cc
 from naokit.benchmark import run_script
 from naokit.executor import Job, add_executor_options, executor_from_args, run_jobs
 
-VARIANTS = {"soft/robot": "soft clamp, reference robot (the day's default)",
-            "soft/model": "soft clamp, model reference",
-            "rigid/robot": "rigid clamp, reference robot",
-            "rigid/model": "rigid clamp, model reference (the fix tried on seed 24)"}
+# name -> (description, second-posture mode, clamp, reference)
+VARIANTS = {"loads": ("soles' loads (FSR) vs reference robots, soft clamp (the day's default)", "loads", "soft", "robot"),
+            "soft/robot": ("currents along the patterns, soft clamp, reference robot (the earlier default)",
+                           "pattern", "soft", "robot"),
+            "soft/model": ("currents, soft clamp, model reference", "pattern", "soft", "model"),
+            "rigid/robot": ("currents, rigid clamp, reference robot", "pattern", "rigid", "robot"),
+            "rigid/model": ("currents, rigid clamp, model reference (the fix tried on seed 24)", "pattern", "rigid", "model")}
+DEFAULT_VARIANTS = ["loads", "soft/robot"]
 TARGET_DEG = 0.25
+TUNING_SEEDS = [24, 34, 35]  # 24: the clamp/reference diagnosis; 34, 35: the loads method (its thresholds, steps)
 KNEE_DEG = 60.0
 
 
@@ -68,11 +72,11 @@ def one_robot(seed: int, realism: str, variants: list[str], off: list[str] | Non
         rows = {"straight": {**_errors(first.estimated, first.true), "sim_s": first.sim_seconds,
                              "cpu_s": time.process_time() - t0}}
         for v in variants:
-            clamp, reference = v.split("/")
+            _, mode, clamp, reference = VARIANTS[v]
             t0 = time.process_time()
             try:
                 r = second_posture(faults, seed, dict(first.estimated), load_config(), math.radians(KNEE_DEG),
-                                   clamp=clamp, reference=reference)
+                                   clamp=clamp, reference=reference, mode=mode)
             except SafetyStop as exc:  # the procedure refused (e.g. unloaded soles): a hard case, on record
                 rows[v] = {"safety_stop": str(exc), "cpu_s": time.process_time() - t0}
                 continue
@@ -83,13 +87,14 @@ def one_robot(seed: int, realism: str, variants: list[str], off: list[str] | Non
 
 
 def options(ap) -> None:
-    ap.add_argument("--seeds", type=cc.seed, nargs="+", default=[25, 26, 27, 28, 29, 30],
-                    help="robot seeds (default 25-30: held out; 24 was the tuning seed)")
+    ap.add_argument("--seeds", type=cc.seed, nargs="+", default=[36, 37, 38, 39, 40, 41],
+                    help="robot seeds (default 36-41: held out; 24, 34 and 35 were tuning seeds, 25-28 measured before)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="the simulated robot's realism (default: realistic, as the day)")
     ap.add_argument("--realism-off", nargs="+", default=None, metavar="SOURCE",
                     help="switch realism sources off (naokit.sim.realism.SOURCES), e.g. battery temperature")
-    ap.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=list(VARIANTS), help="(default: all)")
+    ap.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=DEFAULT_VARIANTS,
+                    help=f"second-posture variants (default: {' '.join(DEFAULT_VARIANTS)})")
     ap.add_argument("--jobs", type=cc.positive_int(2), default=None, help="same as --workers (at most 2)")
     add_executor_options(ap)
 
@@ -123,7 +128,7 @@ def run(a, progress) -> dict:
         progress(f"robot {f['seed']} FAILED: {f['error']}")
     done.sort(key=lambda r: r["seed"])
     seeds = [r["seed"] for r in done]
-    names = {"straight": "straight template only", **{v: VARIANTS[v] for v in a.variants}}
+    names = {"straight": "straight template only", **{v: VARIANTS[v][0] for v in a.variants}}
     rows = []
     for v, name in names.items():
         every = [r["variants"][v] for r in done]
@@ -140,7 +145,7 @@ def run(a, progress) -> dict:
                      round(float(np.mean([g["sim_s"] for g in got])), 0)])
     summary = {"name": "variants",
                "title": f"the day's leg calibration on {len(done)} fresh robots (seeds {', '.join(map(str, seeds))}; "
-                        f"held out, tuning seed 24), realism {label}, knees bent {KNEE_DEG:.0f} deg in the second "
+                        f"held out, tuning seeds {', '.join(map(str, TUNING_SEEDS))}), realism {label}, knees bent {KNEE_DEG:.0f} deg in the second "
                         f"posture; target <= {TARGET_DEG} deg RMS over all 11",
                "columns": ["calibration", "robots", "RMS error, all 11 [deg]", "worst robot [deg]",
                            f"robots <= {TARGET_DEG} deg", "knee-bend error, both legs in common [deg]",
@@ -152,7 +157,7 @@ def run(a, progress) -> dict:
            "rows": [[r["seed"], *(_cell(r["variants"][v]) for v in names)] for r in done]}
     return {"seeds": seeds, "scene_set": "the day's simulated robots (factory encoder offsets N(0, 1 deg)), "
                                          "torso-clamped templates straight and with the knees bent",
-            "tuning_seeds": [24], "realism": label, "robots": done, "failures": sweep.failures,
+            "tuning_seeds": TUNING_SEEDS, "realism": label, "robots": done, "failures": sweep.failures,
             "tables": [summary, per]}
 
 

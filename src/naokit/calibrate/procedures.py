@@ -109,6 +109,7 @@ class CalibrationResult:
     sim_seconds: float
     evaluations: int
     resumed: bool = False
+    details: dict = field(default_factory=dict)  # method-specific measurements (e.g. the loads method's edges)
 
 
 class Template:

@@ -45,7 +45,15 @@ FIXTURES = {"feet": "template", "torso": "template_torso"}
 SECOND_KNEE_DEG = 60.0
 SECOND_ORDER = ["LHipPitch", "RHipPitch", "LKneePitch", "RKneePitch", "LAnklePitch", "RAnklePitch"]
 SECOND_RANGE_DEG = 1.0
-SECOND_MODE = "pattern"  # or "matched" / "sequential": the pitch joints one at a time (SECOND_ORDER)
+# "loads" (default): where the soles unload along the legs' opposite and common knee-bend patterns,
+# against calibrated reference robots in the same template (`naokit.calibrate.loads`, FSR);
+# "pattern": the two patterns swept with matched currents (`pattern_method`); "matched" /
+# "sequential": the pitch joints one at a time (SECOND_ORDER)
+SECOND_MODES = ("loads", "pattern", "matched", "sequential")
+SECOND_MODE = "loads"
+# the loads method compares with calibrated robots of these seeds (their edges averaged: each
+# varies like a real robot - battery, motor temperatures, FSR gains)
+LOAD_REFERENCE_SEEDS = (1000, 1001, 1002)
 SECOND_PATTERN_RANGE_DEG = 3.0  # the pattern method: the straight template left this direction unobserved
 SECOND_PATTERN_AVERAGE_S = 0.5
 
@@ -66,6 +74,7 @@ class SimCalibration:
     sweeps: list[Sweep] = field(default_factory=list)
     resumed: bool = False
     notes: list[str] = field(default_factory=list)  # e.g. a second posture that was skipped, and why
+    second: dict = field(default_factory=dict)  # the second posture's measurements (the loads method's edges)
 
     def to_json(self) -> dict:
         return {
@@ -75,7 +84,7 @@ class SimCalibration:
             "rms_error_deg": self.rms_error_deg, "rms_all_deg": self.rms_all_deg,
             "observable_joints": self.observable_joints,
             "sim_seconds": round(self.sim_seconds, 2), "wall_seconds": round(self.wall_seconds, 2),
-            "evaluations": self.evaluations, "resumed": self.resumed, "notes": self.notes,
+            "evaluations": self.evaluations, "resumed": self.resumed, "notes": self.notes, "second": self.second,
         }
 
 
@@ -174,6 +183,7 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
             est, sweeps, evals, resumed = res.offsets, res.sweeps, res.evaluations, res.resumed
     sim_s = robot.time()
     notes: list[str] = []
+    second: dict = {}
     if second_knee is not None and method != "sensors":
         if fixture != "torso":
             raise InputError("the second posture (bent knees) is a torso-clamped template: use --fixture torso")
@@ -185,6 +195,7 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
         else:
             est, sweeps, evals = res2.offsets, sweeps + res2.sweeps, evals + res2.evaluations
             sim_s += res2.sim_seconds
+            second = {"mode": res2.method, **res2.details}
     if gyro:
         est = gyro_calibration(tpl, est)
     truth = true_calibration(faults) if faults is not None else {}
@@ -193,12 +204,12 @@ def calibrate_sim(method: str, faults, seed: int = 0, fixture: str = "torso", gy
         method, fixture, gyro, {j: est[j] for j in LEG_MOTORS}, truth,
         math.degrees(rms_error(est, truth, obs)) if obs and truth else math.nan,
         math.degrees(rms_error(est, truth, LEG_MOTORS)) if truth else math.nan, obs, sim_s, time.perf_counter() - t0, evals, sweeps, resumed,
-        notes)
+        notes, second)
 
 
 def second_posture(faults, seed: int, start: dict[str, float], config: CalibrationConfig, knee: float,
                    state_file: Path | None = None, resume: bool = False, progress: ProgressFn | None = None,
-                   clamp: str = "soft", reference: str = "robot", realism=None):
+                   clamp: str = "soft", reference: str = "robot", realism=None, mode: str | None = None):
     """The current method on `SECOND_ORDER` in the bent-knee template, from `start`.
 
     `clamp`: "soft" (default) = MuJoCo's default weld softness (the clamped chain yields along the
@@ -215,9 +226,14 @@ def second_posture(faults, seed: int, start: dict[str, float], config: Calibrati
 
     if clamp not in ("rigid", "soft") or reference not in ("model", "robot"):
         raise InputError(f"second posture: clamp rigid|soft and reference model|robot, got {clamp!r}, {reference!r}")
+    mode = SECOND_MODE if mode is None else mode
+    if mode not in SECOND_MODES:
+        raise InputError(f"second posture: mode {' | '.join(SECOND_MODES)}, got {mode!r}")
     solimp = CLAMP_SOLIMP if clamp == "rigid" else None
 
-    if SECOND_MODE == "pattern":  # the strain along the pattern is small: longer current averages
+    if mode == "loads":
+        return _second_loads(faults, seed, start, config, knee, solimp, reference, realism)
+    if mode == "pattern":  # the strain along the pattern is small: longer current averages
         cfg = replace(config, range=math.radians(SECOND_PATTERN_RANGE_DEG), average_s=SECOND_PATTERN_AVERAGE_S)
     else:
         cfg = replace(config, order=list(SECOND_ORDER), range=math.radians(SECOND_RANGE_DEG))
@@ -243,11 +259,42 @@ def second_posture(faults, seed: int, start: dict[str, float], config: Calibrati
     ref.apply({})
     ref.hold(1.0)
     expected = ref.mean_currents(2.0)
-    if SECOND_MODE == "pattern":
+    if mode == "pattern":
         return pattern_method(tpl, start, knee_bend_patterns(), "matched", expected, progress)
-    return current_method(tpl, mode=SECOND_MODE, state=state, state_file=sf, progress=progress,
-                          expected_currents=expected if SECOND_MODE == "matched" else None,
+    return current_method(tpl, mode=mode, state=state, state_file=sf, progress=progress,
+                          expected_currents=expected if mode == "matched" else None,
                           initial={j: start[j] for j in LEG_MOTORS} if state is None else None)
+
+
+def _second_loads(faults, seed: int, start: dict[str, float], config: CalibrationConfig, knee: float, solimp,
+                  reference: str, realism):
+    """The loads method (`naokit.calibrate.loads`) in the bent template: the robot's sole-unloading
+    edges from `start`, against the mean edges of calibrated reference robots (LOAD_REFERENCE_SEEDS;
+    `reference` "model": one nominal robot model instead). Short (about 60 robot-seconds): no state file."""
+    from naokit.calibrate.loads import LoadEdges, corrected, load_edges
+    from naokit.calibrate.procedures import CalibrationResult
+    from naokit.sim import Faults
+    from naokit.sim.bent_template import bent_posture, bent_template_robot
+
+    posture = bent_posture(knee).angles
+    robot = bent_template_robot(faults, seed, knee, solimp=solimp, **({} if realism is None else {"realism": realism}))
+    tpl = Template(robot, posture, config)
+    t0 = robot.time()
+    mine = load_edges(tpl, start)  # first: a robot that cannot be loaded is refused before the references run
+    refs = []
+    for s in (LOAD_REFERENCE_SEEDS if reference == "robot" else (1000,)):
+        kw = {"realism": model_prediction()} if reference == "model" else ({} if realism is None else {"realism": realism})
+        refs.append(load_edges(Template(bent_template_robot(Faults.none(), s, knee, solimp=solimp, **kw), posture,
+                                        config), {}))
+    ref = LoadEdges({}, opposite=(float(np.mean([r.opposite[0] for r in refs])),
+                                  float(np.mean([r.opposite[1] for r in refs]))),
+                    common=float(np.mean([r.common for r in refs])))
+    out = corrected(start, mine, ref)
+    res = CalibrationResult("loads", out, [], robot.time() - t0, mine.evaluations)
+    res.details = {"robot": mine.to_json(), "reference": ref.to_json(), "reference_seeds": len(refs),
+                   "opposite_correction_deg": math.degrees(mine.middle - ref.middle),
+                   "common_correction_deg": math.degrees(mine.common - ref.common)}
+    return res
 
 
 def calibration_of(result: SimCalibration):

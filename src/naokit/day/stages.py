@@ -174,7 +174,7 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
                     f"sim {p.sim_time:.0f} s")
 
     ctx.say(f"   {LEGS_METHOD} method, {LEGS_FIXTURE} fixture, warm start from the {LEGS_INIT} method, then the "
-            f"knee-bend patterns in the template with the knees bent {LEGS_SECOND_KNEE_DEG:.0f} deg ...")
+            f"knee-bend patterns from the soles' loads in the template with the knees bent {LEGS_SECOND_KNEE_DEG:.0f} deg ...")
     res = calibrate_sim(LEGS_METHOD, faults, seed=ctx.robot.seed, fixture=LEGS_FIXTURE, init=LEGS_INIT,
                         state_file=d / "state.json", resume=True, progress=progress,
                         second_knee=math.radians(LEGS_SECOND_KNEE_DEG))
@@ -193,7 +193,7 @@ def legs(ctx: DayContext, inputs) -> StageOutput:
     rms_rest = math.sqrt(max(rest, 0.0) / len(LEG_MOTORS))
     numbers = {"method": LEGS_METHOD, "fixture": LEGS_FIXTURE, "init": LEGS_INIT,
                "second_posture_knee_deg": LEGS_SECOND_KNEE_DEG, "second_posture_clamp": "soft",
-               "expected_currents": "reference robot",
+               "second_posture": res.second,
                "knee_bend_common_error_deg": (knee_bend["L"] + knee_bend["R"]) / math.sqrt(2.0),
                "knee_bend_opposite_error_deg": (knee_bend["L"] - knee_bend["R"]) / math.sqrt(2.0),
                "rms_all_deg": res.rms_all_deg, "factory_rms_all_deg": factory_all,
