@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from naokit.calibrate.procedures import LEG_MOTOR_IDX
+from naokit.calibrate.procedures import LEG_MOTOR_IDX, LEG_MOTORS, rms_error
 from naokit.errors import InputError
 from naokit.robot.port import JOINT_INDEX, JOINT_NAMES
 from naokit.sim import Faults
@@ -131,9 +131,11 @@ def test_second_posture_options_are_checked():
         second_posture(Faults.none(), 0, {}, load_config(), KNEE, clamp="steel")
     with pytest.raises(InputError, match="reference"):
         second_posture(Faults.none(), 0, {}, load_config(), KNEE, reference="guess")
+    with pytest.raises(InputError, match="mode"):
+        second_posture(Faults.none(), 0, {}, load_config(), KNEE, mode="guess")
 
 
-def _second_posture_error(signs: dict[str, float], **kw) -> dict[str, float]:
+def _second_posture_error(signs: dict[str, float], **kw) -> dict[str, float]:  # kw: second_posture's options
     """Truth: injected encoder offsets (seed 5) on a realistic robot (battery, motor temperatures,
     gear play and friction, sensor noise). The second posture starts from the truth moved by
     1 deg x `signs[leg]` along each leg's knee-bend pattern (what the straight template cannot
@@ -159,39 +161,45 @@ def _second_posture_error(signs: dict[str, float], **kw) -> dict[str, float]:
 @pytest.mark.slow
 def test_the_days_second_posture_finds_an_opposite_knee_bend_error_on_a_realistic_robot():
     """One leg 1 deg too long, the other 1 deg too short along the knee-bend pattern (what makes a
-    robot walk a curve): the day's second posture (soft clamps, reference robot) must remove that
-    opposite part (1.41 deg along the unit opposite pattern) to below 0.25 deg. The two legs'
-    common part is the bent template's weakest direction, which the default does not observe
-    reliably (docs/legs.md): on this robot it leaves about 1 deg there, so it is not asserted."""
+    robot walk a curve): the day's second posture (the soles' loads, naokit.calibrate.loads) must
+    remove that opposite part (1.41 deg along the unit opposite pattern) to below 0.25 deg and
+    leave no more than that along the common one."""
     e = _second_posture_error({"L": 1.0, "R": -1.0})
     assert abs(e["L"] - e["R"]) / math.sqrt(2.0) < 0.25, e
+    assert abs(e["L"] + e["R"]) / math.sqrt(2.0) < 0.25, e
 
 
 @pytest.mark.slow
 def test_rigid_clamps_and_the_model_reference_find_a_common_knee_bend_error_on_a_realistic_robot():
-    """Both legs 1 deg too long along the knee-bend pattern: the day's default barely sees it (the
-    bent template's weakest direction, docs/legs.md); rigid clamps with model-predicted currents
-    (the variant kept by name) must at least halve it and meet the target."""
-    e = _second_posture_error({"L": -1.0, "R": -1.0}, clamp="rigid", reference="model")
+    """Both legs 1 deg too long along the knee-bend pattern: rigid clamps with model-predicted
+    currents swept along the patterns (the variant kept by name) must at least halve it and meet
+    the target."""
+    e = _second_posture_error({"L": -1.0, "R": -1.0}, clamp="rigid", reference="model", mode="pattern")
     assert max(abs(e["L"]), abs(e["R"])) < 0.5, e
     assert e["rms"] <= 0.25, e
 
 
 @pytest.mark.slow
-def test_a_second_posture_that_refuses_keeps_the_template_result_and_says_why():
-    """Day robot 35 (found by the day bench): in the bent template its left sole carries no load,
-    so the second posture refuses before its first sweep. The calibration then keeps exactly the
-    straight template's result (the same run without a second posture) and says why, instead of
-    stopping the day's legs stage."""
-    from naokit.calibrate.run import calibrate_sim
+def test_robot_35_stands_in_the_adapted_bent_posture_and_its_estimate_improves():
+    """Day robot 35 (found by the day bench): from the straight template's result its left leg is
+    about 2.6 deg short along the knee-bend pattern, so in the bent template as given its left sole
+    carries no load (the second posture used to refuse). Truth: its injected encoder offsets. The
+    second posture now adapts the posture until both soles carry load, and the estimate must be
+    better than the straight template's alone, within the target."""
+    from naokit.calibrate.config import load_config
+    from naokit.calibrate.loads import LOADED_N, UNLOADED_N
+    from naokit.calibrate.run import calibrate_sim, second_posture
     from naokit.day.robots import SimDayRobot
     from naokit.day.stages import LEGS_FIXTURE, LEGS_INIT, LEGS_METHOD, LEGS_SECOND_KNEE_DEG
+    from naokit.sim.realism import Realism, use
 
-    faults = SimDayRobot(35).template_faults()
-    kw = {"seed": 35, "fixture": LEGS_FIXTURE, "init": LEGS_INIT}
-    with_second = calibrate_sim(LEGS_METHOD, faults, second_knee=math.radians(LEGS_SECOND_KNEE_DEG), **kw)
-    template_only = calibrate_sim(LEGS_METHOD, faults, **kw)
-    assert len(with_second.notes) == 1 and "feet not loaded" in with_second.notes[0]
-    assert template_only.notes == []
-    assert with_second.estimated == template_only.estimated
-    assert math.isfinite(with_second.rms_all_deg)
+    with use(Realism("realistic")):  # as the day
+        faults = SimDayRobot(35).template_faults()
+        straight = calibrate_sim(LEGS_METHOD, faults, seed=35, fixture=LEGS_FIXTURE, init=LEGS_INIT)
+        res = second_posture(faults, 35, dict(straight.estimated), load_config(),
+                             math.radians(LEGS_SECOND_KNEE_DEG))
+    edges = res.details["robot"]
+    assert min(edges["loads_unadapted_N"]) < UNLOADED_N  # the case: one sole unloaded as given
+    assert min(edges["loads_adapted_N"]) >= LOADED_N and edges["shift_deg"] != 0.0
+    rms = math.degrees(rms_error(res.offsets, straight.true, LEG_MOTORS))
+    assert rms < 0.5 * straight.rms_all_deg and rms <= 0.25, (rms, straight.rms_all_deg)

@@ -67,6 +67,8 @@ class LoadEdges:
     common: float = math.nan
     evaluations: int = 0
     log: list[tuple[float, float, float, float]] = field(default_factory=list)  # (opposite, common, F_L, F_R)
+    loads_unadapted: tuple[float, float] = (math.nan, math.nan)  # [N] (left, right) in the template as given
+    loads_adapted: tuple[float, float] = (math.nan, math.nan)  # [N] after the adaptation (`shift`)
 
     @property
     def middle(self) -> float:
@@ -75,7 +77,8 @@ class LoadEdges:
     def to_json(self) -> dict:
         return {"shift_deg": math.degrees(self.shift), "opposite_edges_deg": [math.degrees(v) for v in self.opposite],
                 "opposite_middle_deg": math.degrees(self.middle), "common_edge_deg": math.degrees(self.common),
-                "evaluations": self.evaluations}
+                "evaluations": self.evaluations, "loads_unadapted_N": list(self.loads_unadapted),
+                "loads_adapted_N": list(self.loads_adapted)}
 
 
 class _Loads:
@@ -127,7 +130,10 @@ def load_both_soles(loads: _Loads) -> float:
     while k * STEP <= MAX_SHIFT + 1e-12:
         for s in ((0.0,) if k == 0 else (k * STEP, -k * STEP)):
             fl, fr = loads(s, 0.0)
+            if k == 0:
+                loads.e.loads_unadapted = (fl, fr)
             if min(fl, fr) >= LOADED_N:
+                loads.e.loads_adapted = (fl, fr)
                 return s
         k += 1
     raise NotInTemplate(f"no posture within +-{math.degrees(MAX_SHIFT):.1f} deg along the legs' opposite knee-bend "

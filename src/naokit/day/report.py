@@ -54,8 +54,10 @@ WHAT = {
     "legs": "The robot stood in the calibration template (feet strapped, torso clamped, arms limp). The sensor method "
             "gave a first estimate; then each leg joint in turn stepped through angles around its offset, forward and "
             "back, and kept the angle of least motor current, with a shrinking range. In a second posture - the same "
-            "template with the knees bent - the two knee-bend patterns the straight legs cannot show were swept as a "
-            "whole, matching the currents of a calibrated robot in that posture (simulator).",
+            "template with the knees bent - the two knee-bend patterns the straight legs cannot show change the legs' "
+            "length: the posture was first adapted until both soles carried load, then the points where a sole "
+            "unloads (foot force sensors) were found along the legs' opposite and common patterns and compared with "
+            "those of calibrated robots in that posture (simulator).",
     "walk-check": "The robot walked straight across the field several times without and as many times with the leg "
                   "calibration; the deviation is the heading change from the straight line per walked millimetre, "
                   "from the ceiling camera's track (report 4.3.6), averaged over the runs with their spread.",
