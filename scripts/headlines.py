@@ -115,12 +115,12 @@ def _lowbudget(r: Results) -> str:
             f"{r.cell('camera_lowbudget', t, 'es-3+9', 'median')} (report's (3+9)-EA)")
 
 
-def _legs_postures(r: Results) -> str:
-    t = "postures"
-    c = "RMS error, all 11 joints [deg]"
-    return (f"factory {r.cell('legs_postures', t, 'factory', c)} -> straight template "
-            f"{r.cell('legs_postures', t, 'straight template only', c)} -> + knees bent "
-            f"{r.cell('legs_postures', t, '+ knee-bend sweeps, knees bent', c)} deg RMS")
+def _legs_fresh(r: Results) -> str:
+    b, t, c = "legs_fresh", "variants", "RMS error, all 11 [deg]"
+    loads, sweep = "soles' loads (FSR)", "currents along the patterns"
+    return (f"straight template {r.cell(b, t, 'straight template only', c)} -> + knees bent, soles' loads "
+            f"{r.cell(b, t, loads, c)} (worst robot {r.cell(b, t, loads, 'worst robot [deg]')}; current sweeps "
+            f"{r.cell(b, t, sweep, c)}) deg RMS")
 
 
 def _straight(r: Results) -> str:
@@ -213,8 +213,8 @@ ROWS: list[Row] = [
      _day("camera offsets: worst error [deg]"), "<= 0.1 deg each"),
     ("Leg offsets (4.3)", "RMS error over all 11 leg joints per robot [deg]", "day_bench",
      _day("leg offsets: RMS all 11 [deg]"), "<= 0.25 deg"),
-    ("Leg offsets (4.3)", "second posture vs the same sweeps straight", "legs_postures", _legs_postures,
-     "report: straight template only"),
+    ("Leg offsets (4.3)", "second posture on fresh realistic robots", "legs_fresh", _legs_fresh,
+     "report: straight template only; target <= 0.25 deg"),
     ("Straight walk (4.4)", "deviation before -> after the day", "day_bench",
      _day("walk deviation before -> after [deg/mm]"), "report: 0.0118 -> 0.0019 deg/mm; target <= 0.002"),
     ("Straight walk (4.4), realistic robot", "run-to-run: zero / factory / calibrated", "realism_straight", _straight,
