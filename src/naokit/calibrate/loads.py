@@ -24,8 +24,9 @@ degree). The points where a sole's load falls to nothing are gain-free. This mod
    both soles are unloaded (the clamp carries the robot) and bisect that edge; compared with the
    reference robot's edge, the common error.
 
-`load_edges(template, start, reference)` returns the corrected offsets and the edges; the
-reference is `measure_reference(template_of_a_calibrated_robot)` (a `LoadEdges` with zero start).
+`load_edges(template, start)` returns the edges of the robot in `template` from the offsets
+`start`; `corrected(start, robot_edges, reference_edges)` moves `start` so that the robot's edges
+sit where a calibrated reference robot's do (its edges: `load_edges` with zero offsets).
 """
 
 from __future__ import annotations
