@@ -1,6 +1,6 @@
 """Chessboard on honest MuJoCo shots vs field lines vs the report's 5-parameter EA, same robots.
 
-Per robot seed s (201-204, the robots of `camera_lines_bench`; see "Tuning seeds" below), with
+Per robot seed s (201-210, the robots of `camera_lines_bench`; see "Tuning seeds" below), with
 the faults `sim_shots.draw_real_faults(rng [s, 31])` (HULKs-like camera
 corrections, IMU mounting error, encoder offsets N(0, 1 deg) of every joint):
 
@@ -24,7 +24,9 @@ own yaw on its feet. A refused calibration counts as not calibrated (column "cal
 
 Tuning seeds: the shot plan (second head pitch per camera, board distances), the standing boards'
 light and the robot-pose nuisance were chosen looking at robot seeds 201 and 202 (exact
-placement); no setting was chosen on 203 and 204 - the table gives 203-204 apart as well.
+placement); no setting was chosen on 203-210 - the table gives those apart as well. With hand-placed
+boards a robot's set is often refused (too few usable shots determine a pan or roll), so the median
+over the calibrated robots needs many robots: with 4, which two pass decides the row.
 
     naokit bench camera_chessboard --args="--jobs 2"
 """
@@ -42,7 +44,7 @@ import numpy as np
 from naokit import cli_common as cc
 from naokit.benchmark import run_script
 
-SEEDS = [201, 202, 203, 204]
+SEEDS = list(range(201, 211))
 TUNING_SEEDS = (201, 202)
 METHODS = [("lines", "field lines, hulks9 (vision's default), MuJoCo shots"),
            ("cb_fit", "chessboard, MuJoCo shots, person-placed, robot pose fitted (default)"),
@@ -53,23 +55,41 @@ METHODS = [("lines", "field lines, hulks9 (vision's default), MuJoCo shots"),
 
 
 def _options(ap) -> None:
-    ap.add_argument("--seeds", type=cc.seed, nargs="+", default=SEEDS, help="robot seeds (default 201-204)")
+    ap.add_argument("--seeds", type=cc.seed, nargs="+", default=SEEDS, help="robot seeds (default 201-210)")
     ap.add_argument("--jobs", type=cc.positive_int(2), default=1, help="robots at a time (processes, at most 2)")
 
 
-def _common(names_est: dict, truth: dict) -> tuple[dict, float, float]:
-    """Errors [deg] over the 8 camera/body offsets; `names_est` maps fitted names to rad."""
+def _common(names_est: dict, truth: dict, sensor: dict | None = None) -> tuple[dict, float, float]:
+    """Errors [deg] over the 8 camera/body offsets; `names_est` maps the fitted names to rad.
+
+    Estimate and truth are both brought into the 8-offset parameterisation by the same exact
+    re-decomposition (`equivalent_line_truth`): a fitted HeadTilt goes into the camera
+    rotations, and the truth is what the method's own chain needs - minus the accelerometer's
+    tilt error (`sensor["imu_tilt_error"]`) in BodyRoll/BodyTilt, and, where the method does not
+    fit HeadPan, the true HeadPan on the leaning torso (`sensor["torso_attitude"]`)."""
     from naokit.vision.matrix.lines import PARAM_SETS, equivalent_line_truth
 
     common = PARAM_SETS["hulks9"]
-    eq = equivalent_line_truth(truth, common)
-    head_tilt = names_est.get("HeadTilt", 0.0)
-    err = {}
-    for n in common:
-        est = names_est.get(n, 0.0) + (head_tilt if n.startswith("CameraTilt_") else 0.0)
-        err[n] = math.degrees(est - eq[n])
+    sensor = sensor or {}
+    names = tuple(common) + (("HeadPan",) if "HeadPan" in names_est else ())
+    eq = equivalent_line_truth(truth, names, sensor.get("torso_attitude"), sensor.get("imu_tilt_error"))
+    est = equivalent_line_truth(names_est, names)
+    err = {n: math.degrees(est[n] - eq[n]) for n in common}
     e = np.array(list(err.values()))
     return {k: round(v, 4) for k, v in err.items()}, float(np.sqrt(np.mean(e ** 2))), float(np.max(np.abs(e)))
+
+
+def _sensor(ss) -> dict | None:
+    """The shot set's sensor truth (torso attitude, IMU tilt error) from its ground truth."""
+    import json
+
+    from naokit.vision.matrix.lines import line_truth
+
+    if not ss.ground_truth:
+        return None
+    path = Path(ss.folder) / ss.ground_truth
+    t = line_truth(json.loads(path.read_text()))
+    return {"torso_attitude": t["torso_attitude"], "imu_tilt_error": t["imu_tilt_error"]}
 
 
 def _px(before, after) -> dict:
@@ -86,7 +106,7 @@ def _chessboard(ss, truth: dict, mode: str, seed: int) -> dict:
     except Exception as exc:  # a refused calibration is a result of the benchmark
         return {"error": str(exc), "cpu_s": time.process_time() - t0}
     rep = res.reports[0]
-    errs, rms, worst = _common({n: rep.offsets[n] for n in res.names}, truth)
+    errs, rms, worst = _common({n: rep.offsets[n] for n in res.names}, truth, _sensor(ss))
     return {"rms_deg": rms, "worst_deg": worst, "errors_deg": errs, **_px(rep.before, rep.after),
             "fitted": list(res.names), "shots_used": len(res.observations), "shots_skipped": len(res.skipped),
             "noise_px": res.noise_px, "robot_pose": robot_pose_json(rep.offsets), "cpu_s": time.process_time() - t0}
@@ -113,7 +133,7 @@ def one_robot(seed: int) -> dict:
         ls, _ = shoot_lines(folder / "lines", seed, LineShootConfig(), faults=faults)
         try:
             r = calibrate_lines(ls, "hulks9")
-            errs, rms, worst = _common(r.offsets, truth)
+            errs, rms, worst = _common(r.offsets, truth, _sensor(ls))
             row["lines"] = {"rms_deg": rms, "worst_deg": worst, "errors_deg": errs, "px_after": r.rms_px_after,
                             "near_px_before": r.near_px_before, "near_px_after": r.near_px_after,
                             "far_px_before": r.far_px_before, "far_px_after": r.far_px_after}
@@ -129,7 +149,7 @@ def one_robot(seed: int) -> dict:
         p5 = cm.CalibrationProblem(obs, cm.REPORT_PARAMS)
         run5 = cm.solve(p5, "ea", np.random.default_rng(seed))
         off5 = p5.offsets(run5.x)
-        errs, rms, worst = _common({n: off5[n] for n in cm.REPORT_PARAMS}, truth)
+        errs, rms, worst = _common({n: off5[n] for n in cm.REPORT_PARAMS}, truth, _sensor(person))
         zero = cm.split_errors(p5, p5.offsets(np.zeros(len(cm.REPORT_PARAMS))))
         row["report5"] = {"rms_deg": rms, "worst_deg": worst, "errors_deg": errs,
                           **_px(zero, cm.split_errors(p5, off5)), "robot_seconds": person.robot_seconds,

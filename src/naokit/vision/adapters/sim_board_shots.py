@@ -46,6 +46,7 @@ from naokit.fileio import atomic_write_bytes, atomic_write_json
 from naokit.robot.port import JOINT_INDEX
 from naokit.vision.adapters.board_render import SIM_DIRECTIONS_DEG, Placement, board_at
 from naokit.vision.adapters.sim_shots import (
+    _sensor_truth,
     draw_real_faults,
     intrinsics_of_render,
     move_head,
@@ -207,7 +208,7 @@ def shoot_boards(out_dir: str | Path, seed: int, config: BoardShootConfig | None
     target = get_posture(cfg.posture).angles.copy()
     ih, ip = JOINT_INDEX["HeadYaw"], JOINT_INDEX["HeadPitch"]
     img_rng = np.random.default_rng([seed, 42])
-    shots, shot_truth = [], []
+    shots, shot_truth, acc_means = [], [], []
     for k, p in enumerate(placements(np.random.default_rng([seed, 41]), cfg.far)):
         _move_head(robot, target, p.head_yaw, p.head_pitch, cfg)
         cam_world = robot.true_pose_camera_to_world(p.camera)
@@ -238,6 +239,7 @@ def shoot_boards(out_dir: str | Path, seed: int, config: BoardShootConfig | None
 
         q, gyros, accs, centre, (capture_time, image, truth_now) = record_window(robot, cfg.imu_window_s, at_centre)
         roll, pitch = attitude_at(gyros, accs, robot.dt, centre)
+        acc_means.append(np.mean(accs, axis=0))
         height, tx, ty = torso_from_feet(q, roll, pitch)
         name = f"shot_{k:02d}_{p.camera}.png"
         ok, png = cv2.imencode(".png", image[..., ::-1])
@@ -251,7 +253,8 @@ def shoot_boards(out_dir: str | Path, seed: int, config: BoardShootConfig | None
           "renderer": "mujoco", "seed": int(seed),
           "stated_pose": {"x_m": stated[0], "y_m": stated[1], "yaw_deg": math.degrees(stated[2])},
           "true_pose": {"x_m": true_pose[0], "y_m": true_pose[1], "yaw_deg": math.degrees(true_pose[2])},
-          "config": {k: v for k, v in vars(cfg).items()}, "shots": shot_truth}
+          "config": {k: v for k, v in vars(cfg).items()}, "shots": shot_truth,
+          **_sensor_truth(robot, [{"torso_to_field": t["torso_to_world"]} for t in shot_truth], acc_means)}
     atomic_write_json(out / "ground_truth.json", gt)
     ss = ShotSet(out, {"top": intr, "bottom": intr}, shots, robot_name or f"sim-seed-{seed}", "ground_truth.json",
                  robot_seconds=robot.time() - t0)
