@@ -107,9 +107,13 @@ def _chessboard(ss, truth: dict, mode: str, seed: int) -> dict:
         return {"error": str(exc), "cpu_s": time.process_time() - t0}
     rep = res.reports[0]
     errs, rms, worst = _common({n: rep.offsets[n] for n in res.names}, truth, _sensor(ss))
-    return {"rms_deg": rms, "worst_deg": worst, "errors_deg": errs, **_px(rep.before, rep.after),
-            "fitted": list(res.names), "shots_used": len(res.observations), "shots_skipped": len(res.skipped),
-            "noise_px": res.noise_px, "robot_pose": robot_pose_json(rep.offsets), "cpu_s": time.process_time() - t0}
+    out = {"rms_deg": rms, "worst_deg": worst, "errors_deg": errs, **_px(rep.before, rep.after),
+           "fitted": list(res.names), "shots_used": len(res.observations), "shots_skipped": len(res.skipped),
+           "noise_px": res.noise_px, "robot_pose": robot_pose_json(rep.offsets), "cpu_s": time.process_time() - t0}
+    missing = [c for c in ("top", "bottom") if f"CameraRoll_{c}" not in res.names]
+    if missing:  # a camera no usable shot showed keeps its old (here: zero) offsets - not a calibrated robot
+        out["error"] = f"{' and '.join(missing)} camera not calibrated (no usable shot of it)"
+    return out
 
 
 def one_robot(seed: int) -> dict:

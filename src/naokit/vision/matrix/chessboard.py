@@ -254,6 +254,8 @@ def calibrate_chessboard(shot_set, solvers=("lsq",), rng=None, params=None, plau
     limit = cm.IDENTIFIABLE_DEG / noise
     idf = cm.identifiability(make_problem(obs, names))
     notes = ["the robot's pose on the floor is fitted besides the offsets (HeadPan is carried by its yaw)"]
+    notes += [f"no usable shot of the {c} camera: its offsets are not calibrated"
+              for c in ("top", "bottom") if c not in {o.shot.camera for o in obs}]
     if params is None and "HeadTilt" in names and idf.std_deg_per_px["HeadTilt"] > limit:
         names.remove("HeadTilt")
         notes.append(f"HeadTilt is not separable from the camera tilts with these shots ({idf.reason('HeadTilt')}); "
