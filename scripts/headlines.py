@@ -168,6 +168,14 @@ def _lut(r: Results) -> str:
                      for row in t["rows"] if not row[0].endswith(", all"))
 
 
+def _gyro(r: Results) -> str:
+    t = r.table("walk_odometry_lut", "rotation_summary")  # the same walks, the rotation from the gyro
+    c = t["columns"]
+    i, j, h = c.index("odometry (legs) [deg]"), c.index("gyro rotation [deg]"), c.index("gyro halved")
+    return "; ".join(f"{row[0]} {row[1]}: median {row[i]} -> {row[j]} deg, halved {row[h]}"
+                     for row in t["rows"] if not row[0].endswith(", all"))
+
+
 def _game(r: Results) -> str:
     c = "real-time factor (per CPU s)"
     return (f"4 v 4 {r.cell('game_realtime', 'realtime', '4 v 4', c)}x, 7 v 7 "
@@ -227,6 +235,8 @@ ROWS: list[Row] = [
      "falls halved at <= 10 % speed loss"),
     ("Get-up", "successes from front / back", "sim_getup", _getup, ">= 9/10 each"),
     ("Odometry table (4.1)", "heading error after 1 m, held-out walks", "walk_odometry_lut", _lut, "at least halved"),
+    ("Odometry rotation from the gyro (default)", "the same walks: legs -> gyro heading error after 1 m",
+     "walk_odometry_lut", _gyro, "report: table only"),
     ("One MuJoCo world", "whole games, every robot on the walking engine", "game_realtime", _game, "4 v 4 >= 1.0x"),
     ("RRT path planning (5)", "200 cluttered scenes, blocked ones", "plan_blocked", _plan,
      "report: RRT too slow to use"),
