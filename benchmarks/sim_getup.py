@@ -17,7 +17,7 @@ reached the floor the guard acted, stiffness lowered before the impact, head imp
 (MuJoCo contact force on the head sphere).
 
     nice .venv/bin/python benchmarks/sim_getup.py [--trials 10] [--seed 201] [--falls 3]
-        [--from front,back,left,right] [--json]
+        [--from front,back,left,right] [--split N] [--json]
 """
 
 from __future__ import annotations
@@ -39,6 +39,8 @@ def options(ap) -> None:
     ap.add_argument("--trials", type=cc.int_range(1, 1000), default=10, help="get-up trials per start (default: 10)")
     ap.add_argument("--from", dest="starts", type=cc.choice_list(*STARTS), default=list(STARTS),
                     help="how the robot is laid down, a comma list (default: front,back,left,right)")
+    ap.add_argument("--split", type=cc.int_range(0, 1000), default=0,
+                    help="also count the first N seeds and the rest apart (table getup_split; default: 0 = off)")
     ap.add_argument("--falls", type=cc.int_range(0, 100), default=3, help="pushed falls per direction (default: 3)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="realism profile of the simulated robot (default: realistic)")
@@ -81,6 +83,13 @@ def run(a, progress) -> dict:
                      f"{len(rolled)} ({sum(t.success for t in rolled)} stood)",
                      f"{len(sat)} ({sum(t.success for t in sat)} stood)",
                      sum(1 for t in r.runs if t.attempts > 1), f"{a.seed}..{a.seed + a.trials - 1}"])
+    split_rows = []
+    if 0 < a.split < a.trials:
+        blocks = ((a.seed, a.seed + a.split - 1), (a.seed + a.split, a.seed + a.trials - 1), (a.seed, a.seed + a.trials - 1))
+        for side in a.starts:
+            runs = getups[side]["runs"]
+            split_rows.append([side] + [f"{sum(t['success'] for t in runs if lo <= t['seed'] <= hi)}/{hi - lo + 1}"
+                                        for lo, hi in blocks])
     falls, frows = [], []
     for direction in dirs:
         bare = [out[f"fall-{direction}-0-{a.seed + k}"] for k in range(a.falls)]
@@ -111,7 +120,10 @@ def run(a, progress) -> dict:
              "columns": ["fall", "pushes", "falls counted", "detected before the torso was down [s]",
                          "soft before the impact", "head peak force without [N]", "head peak force with [N]"],
              "rows": frows},
-        ],
+        ] + ([{"name": "getup_split", "title": f"Get-up successes by seed block ({a.realism} profile, held-out seeds)",
+               "columns": ["laid down on", f"seeds {a.seed}..{a.seed + a.split - 1}",
+                           f"seeds {a.seed + a.split}..{a.seed + a.trials - 1}", f"all {a.trials}"],
+               "rows": split_rows}] if split_rows else []),
     }
 
 

@@ -97,3 +97,22 @@ def test_back_getup_rolls_over_and_stands_without_spending_an_attempt():
     t = run_trial("back", 3, Realism("realistic"), on_cycle=watch)  # a tuning seed
     assert t.success and t.detected == "back"
     assert seen == {"rolls": 1, "attempts": 1}
+
+
+def test_front_getup_after_a_second_back_attempt_plays_the_first_rock_back():
+    """A back motion (the second attempt) has rolled the robot onto its front - MuJoCo's true torso
+    lies chest down: the front get-up that follows starts with the first rock back, not the
+    attempt's (ROCK_BACK's order is for front retries), and spends no attempt."""
+    r = SimRobot(faults=Faults.none(), seed=5, realism=Realism("ideal"))
+    lay_down(r, "front", np.random.default_rng([5, 17]))
+    r.step(int(round(1.0 / r.dt)))
+    assert -float(r.true_pose_torso_to_world()[2, 0]) > 0.7  # truly chest down (torso x pointing down)
+    getup = GetUp(r, side="back")
+    getup.attempts = 2  # the back motion playing is the second attempt; it has ended where the robot lies
+    assert getup._next()  # the state read now: front
+    assert getup.side == "front" and getup.attempts == 2 and getup.rolls == 1
+    first, second = getup_frames("front", 0), getup_frames("front", 1)
+    k = [f.name for f in first].index("hands off")
+    lo, hi = r._desc.limits()  # the player clips its key postures to the joint ranges
+    assert np.allclose(getup.player.frames[k].angles, np.clip(first[k].angles, lo, hi))
+    assert not np.allclose(getup.player.frames[k].angles, np.clip(second[k].angles, lo, hi))

@@ -24,7 +24,8 @@ engine reads the state again - front, back, left or right side (`lying_pose`, IM
 (upright but the feet unloaded, `on_feet`, FSRs) or on its feet - and plays the motion for it:
 front get-up; back motion, then the front get-up; the side roll onto the front (`SIDE_ROLLS`);
 from sitting the back motion's tip again (`_sitting`). Front/back attempts and side/sitting
-recoveries have bounded budgets; the next front attempt plays the next rock back (`ROCK_BACK`).
+recoveries have bounded budgets; the next front attempt plays the next rock back (`ROCK_BACK`); the front get-up
+after a back motion that rolled the robot onto its front plays the first.
 
 `lying_side(imu) -> "front" | "back" | None` (pitch only), `lying_pose(imu) -> front | back | left |
 right | None`; `getup_frames(state, variant=0) -> list[KeyFrame]`; `GetUp(robot)` (`cycle()` True
@@ -304,8 +305,11 @@ class GetUp:
             self.finished = True
             return False
         if self.side in ("back", "sitting") and state == "front" and self.attempts >= 1:
-            self.rolls += 1  # the back get-up goes on from the front: same attempt, same variant
-            self._play("front", self.attempts - 1)
+            # the back get-up goes on from the front (same attempt) with the first rock back: the robot lies
+            # prone afresh, and ROCK_BACK's order is for front retries (tuning seeds 1-40, 101-120: back 50/60,
+            # against 46/60 with the attempt's variant - second back attempts then stood on 5 of 8 seeds, not 3)
+            self.rolls += 1
+            self._play("front", 0)
         elif not self._dispatch(state):
             self.finished = True
             return False

@@ -16,7 +16,7 @@ bounded attempts and recoveries) plays its key frames; afterwards the robot hold
 above `UPRIGHT_HEIGHT` within `TIMEOUT_S` of the start, and stays so for `HOLD_S` seconds.
 `time_s` = from the start of the motion until it was upright (the start of the 2 s hold).
 The key frames were tuned on seeds 1-30 and 101-120 (the rock-back variants on 101-114, the
-back motion on 1-12, the side rolls on 1-10, the engine checked on 1-40); benchmarks use other
+back motion on 1-12, the side rolls on 1-10, the engine checked on 1-40 and 101-129); benchmarks use other
 seeds (201..). `trial_job`/`fall_job` run one trial as an executor job (`naokit.executor`).
 
 `fall_trial(direction, guarded, seed)`: a standing robot pushed over (25 N for 0.3 s, +-15 deg
