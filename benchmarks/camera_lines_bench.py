@@ -8,7 +8,9 @@ per robot), the robot under `--realism` (default realistic: IMU biases, joint pl
      camera corrections, IMU mounting error, encoder offsets N(0, 1 deg));
   2. field lines: `shoot_lines` with the `--sweep` (default `planned`, 4 head-pitch rows) and, for the
      comparison, `--compare-sweep` (default `bhuman5`, B-Human's 2 pitches), both cameras, MuJoCo render
-     of the robot as it stands; `calibrate_lines` with `hulks9` (default) and `bhuman6`;
+     of the robot as it stands; `calibrate_lines` with `hulks9` (default) and `bhuman6` (per-pose
+     readings modelled, the default) and, on the same images, `hulks9` with the readings fixed (the
+     previous model: the recorded head angles / IMU taken as exact);
   3. chessboard: the same true offsets rendered by the homography renderer (exact projection through
      the solver's own chain - NOT honest shots: the floor of that method) and fitted by least squares
      (all determined offsets) and by the report's (1+1)-EA on the report's 5 parameters per camera.
@@ -45,12 +47,12 @@ def _errors(est: dict, truth: dict, names) -> tuple[float, float]:
     return float(np.sqrt(np.mean(e**2))), float(np.max(np.abs(e)))
 
 
-def _lines(ss, truth: dict, lt: dict, ps: str, observations) -> dict:
+def _lines(ss, truth: dict, lt: dict, ps: str, observations, readings: str = "modelled") -> dict:
     from naokit.vision.matrix.lines import calibrate_lines, equivalent_line_truth
 
     t0 = time.process_time()
     try:
-        r = calibrate_lines(ss, ps, observations=observations)
+        r = calibrate_lines(ss, ps, observations=observations, readings=readings)
     except Exception as exc:  # a refused calibration is a result of the benchmark
         return {"error": str(exc)}
     eq = equivalent_line_truth(truth, r.names, lt["torso_attitude"], lt["imu_tilt_error"])
@@ -61,7 +63,7 @@ def _lines(ss, truth: dict, lt: dict, ps: str, observations) -> dict:
             "far_px_before": r.far_px_before, "far_px_after": r.far_px_after,
             "cpu_s": time.process_time() - t0, "shots_used": r.shots_used,
             "shots_without_lines": len(r.shots_without_lines), "condition": ob.condition,
-            "observability": ob.to_dict(),
+            "observability": ob.to_dict(), "pan_yaw_correlation": r.pan_yaw_correlation,
             "errors_deg": {n: round(math.degrees(r.offsets[n] - eq[n]), 4) for n in r.names}}
 
 
@@ -97,6 +99,8 @@ def one_robot(seed: int, folder: str, chessboard: bool, sweeps: list[str], reali
         res["detect_cpu_s"] = time.process_time() - t1
         for ps in (("hulks9", "bhuman6") if k == 0 else ("hulks9",)):
             res[f"lines_{ps}"] = _lines(ss, truth, lt, ps, obs)
+        if k == 0:  # the previous model on the same images: the recorded readings taken as exact
+            res["lines_hulks9_fixed"] = _lines(ss, truth, lt, "hulks9", obs, readings="fixed")
         row[sweep] = res
     if chessboard:
         from naokit.vision.adapters.board_render import shoot_sim
@@ -186,6 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = sweep.results
     main_s = sweeps[0]
     methods = [((main_s, "lines_hulks9"), f"field lines, hulks9 (default), {main_s} sweep, MuJoCo shots"),
+               ((main_s, "lines_hulks9_fixed"), f"field lines, hulks9, readings fixed (before), {main_s} sweep, MuJoCo shots"),
                ((main_s, "lines_bhuman6"), f"field lines, bhuman6, {main_s} sweep, MuJoCo shots")]
     if len(sweeps) > 1:
         methods.append(((sweeps[1], "lines_hulks9"), f"field lines, hulks9, {sweeps[1]} sweep (before), MuJoCo shots"))

@@ -4,9 +4,11 @@ The robot stands at the calibration pose (`naokit.vision.adapters.sim_shots.stan
 sweeps its head (the `planned` sweep: 4 head-pitch rows x 5 yaws where the field model shows
 lines, `naokit.vision.matrix.sweep`) and takes both cameras' images with the camera
 settings the camera-settings stage tuned; `naokit.vision.matrix.lines.calibrate_lines` fits the
-`hulks9` offsets (body roll/tilt, roll/tilt/pan of each camera, plus the robot's yaw) so that
-the detected line points fall on the field model's lines - what `naokit camera calibrate
---method lines` runs. On the simulator the images are MuJoCo renders of the robot as it stands
+`hulks9` offsets (body roll/tilt, roll/tilt/pan of each camera, plus the robot's yaw, and every
+head pose's reading errors - `readings=modelled`: where the head rests in the gears' play moves all
+points of a pose together and, unmodelled, reached the pans through their near-degeneracy with
+the robot's yaw) so that the detected line points fall on the field model's lines - what `naokit
+camera calibrate --method lines` runs. On the simulator the images are MuJoCo renders of the robot as it stands
 (honest shots: the estimator's chain model never draws them) and the errors are judged against
 the hidden truth in the fitted parameterisation (`equivalent_line_truth`: the mounting faults,
 plus what BodyRoll/BodyTilt must also carry from one stance - the accelerometer bias's tilt of the
@@ -101,6 +103,8 @@ def camera_matrix(ctx, inputs):
         "near_px_before": res.near_px_before, "near_px_after": res.near_px_after,
         "far_px_before": res.far_px_before, "far_px_after": res.far_px_after,
         "robot_yaw_correction_deg": math.degrees(res.pose_correction[2]),
+        "readings": res.readings, "reading_rms_deg": res.reading_rms_deg,
+        "pan_yaw_correlation": dict(res.pan_yaw_correlation),
         "std_deg": {n: res.observability.std_deg[n] for n in names},
         "observability": res.observability.to_dict(), "condition": res.observability.condition,
         "estimated_deg": {n: math.degrees(res.offsets[n]) for n in names}, "overlays": overlays}

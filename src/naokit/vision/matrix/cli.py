@@ -80,6 +80,9 @@ def register(csub) -> None:
     c.add_argument("--params", default="auto",
                    help="chessboard: comma-separated offsets or auto (default: all the shots determine); "
                         "lines: bhuman6, hulks9 (default for lines), all, or comma-separated offsets")
+    c.add_argument("--readings", choices=["modelled", "fixed"], default="modelled",
+                   help="lines: fit every head pose's reading errors (HeadYaw/HeadPitch play, IMU) with their prior "
+                        "(modelled, default) or take the recorded readings as exact (fixed, the previous model)")
     c.add_argument("--budget", type=cc.positive_int(10**8), default=None,
                    help="evaluations for ea/cma (default 6000), function evaluations for lsq (default 200)")
     c.add_argument("--plausible-px", type=cc.positive_float("px", 10000), default=3.0,
@@ -370,6 +373,9 @@ def lines_result_json(ss, res, truth: dict | None) -> dict:
                             "yaw_drift_deg_per_s": None if res.yaw_drift is None else round(math.degrees(res.yaw_drift), 5)},
         "points_used": res.points_used, "shots_used": res.shots_used,
         "shots_without_lines": res.shots_without_lines,
+        "readings": res.readings,
+        "reading_rms_deg": None if res.reading_rms_deg is None else {k: round(v, 4) for k, v in res.reading_rms_deg.items()},
+        "pan_yaw_correlation": {k: round(v, 4) for k, v in res.pan_yaw_correlation.items()},
     }
 
 
@@ -386,7 +392,7 @@ def _calibrate_lines(args, ss) -> int:
         raise InputError(f"{ss.source}: a {ss.kind} shot set has no field-line information (field, robot_pose); "
                          "use --method chessboard")
     params = DEFAULT_PARAM_SET if args.params.strip() == "auto" else args.params
-    res = calibrate_lines(ss, params)  # raises InputError before anything is written
+    res = calibrate_lines(ss, params, readings=args.readings)  # raises InputError before anything is written
     truth = None
     gt = ss.read_ground_truth()
     if gt is not None:

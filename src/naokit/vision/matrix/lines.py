@@ -24,7 +24,18 @@ Pipeline:
    chosen parameter set; points farther than max(3 px, 4 sigma) are dropped and the fit repeated.
    Points projecting within 0.25 m of the robot (its own feet) or outside field + border are
    not used.
-5. Observability: the Jacobian at the solution gives every parameter's standard deviation at
+5. Per-pose readings (`readings="modelled"`, the default; `"fixed"` is the previous model): the
+   head's recorded angles and the IMU's attitude are wrong by a different amount at every head
+   pose (where the head comes to rest inside the gears' play and the encoder quantum, ~0.04 deg;
+   the averaged IMU), and such an error moves every point of both images of the pose together -
+   thousands of points do not average it away. A HeadYaw error of a pose is a robot-yaw error of
+   that pose, and a camera pan is told from the robot's yaw only through the spread of the view
+   tilts (`naokit.vision.matrix.sweep_design`), so fixed readings let 0.04 deg per pose reach the
+   pans as 0.1-0.16 deg (day robots 1 and 21). From the first refit on, the four readings of every
+   pose (HeadYaw, HeadPitch, torso roll, torso pitch) are fitted as well, each with a prior
+   residual reading / `READING_SIGMA_DEG` x point noise (one sigma weighs as one pixel-noise
+   measurement); the Jacobian steps the readings of all poses together (`LineProblem.jacobian`).
+6. Observability: the Jacobian at the solution gives every parameter's standard deviation at
    the measured point noise and its strongest correlation; a parameter set that the data do
    not determine (std > `MAX_STD_DEG`) is refused, naming the parameters.
 
@@ -45,6 +56,7 @@ on its feet). A correction beyond `MAX_POSE_M` /
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -94,6 +106,16 @@ POSE = ("PoseX", "PoseY", "PoseYaw", "PoseZ", "PoseYawRate")
 MAX_HEIGHT_M = 0.02
 MIN_DRIFT_SPAN_S = 5.0  # the yaw drift is fitted when the capture times span at least this
 MAX_RMS_PX = 4.0  # after the fit; more = the lines do not match the field at the stated pose
+# per head pose, the readings the chain uses (HeadYaw, HeadPitch, torso roll, torso pitch) are fitted
+# with a prior of READING_SIGMA_DEG each (see `LineProblem`): the NAO's encoder quantum (0.088 deg)
+# and 0.1 deg of gear play, both uniform, give sqrt((0.088^2 + 0.1^2) / 12) = 0.04 deg per joint; the
+# IMU's attitude averaged over the pose's window taken as uncertain as that
+READINGS = ("HeadYaw", "HeadPitch", "TorsoRoll", "TorsoPitch")
+READING_FIELDS = ("head_yaw", "head_pitch", "torso_roll", "torso_pitch")
+READING_SIGMA_DEG = 0.04
+READING_LIMIT_DEG = 1.0  # bound of a fitted reading error (25 sigma)
+READING_MODELS = ("modelled", "fixed")
+DEFAULT_READING_MODEL = "modelled"
 CULL_PX = 100.0  # lines whose image stays farther than this from the image are left out of the residual
 
 
@@ -177,6 +199,17 @@ class LineProblem:
         t = np.array([float(t) if t is not None else 0.0 for t in times])
         self.times = t - t.mean() if self.fit_drift else np.zeros(len(t))
         self.n_pose = 5 if self.fit_drift else 4
+        # head poses: the images captured with the same readings (both cameras of one head pose)
+        keys: dict[tuple, int] = {}
+        self.group_of = np.array([keys.setdefault((o.shot.head_yaw, o.shot.head_pitch, o.shot.torso_roll,
+                                                   o.shot.torso_pitch, o.shot.time), len(keys))
+                                  for o in self.observations])
+        self.n_groups = len(keys)
+        self.model_readings = False  # `enable_readings` turns the per-pose reading errors on
+        self.reading_prior_px = 1.0
+        self.reading_sigma = math.radians(READING_SIGMA_DEG)
+        self.readings = np.zeros((self.n_groups, len(READINGS)))
+        self._shots = [o.shot for o in self.observations]
         self.pose_correction = np.zeros(5)
         self._set_pose(self.pose_correction)
         self.masks = [np.ones(len(o.pixels), dtype=bool) for o in self.observations]
@@ -184,7 +217,30 @@ class LineProblem:
 
     @property
     def n_params(self) -> int:
+        return len(self.names) + self.n_pose + (self.readings.size if self.model_readings else 0)
+
+    @property
+    def n_global(self) -> int:
+        """Offsets + nuisance pose: the parameters every image depends on."""
         return len(self.names) + self.n_pose
+
+    def enable_readings(self, prior_px: float, sigma_deg: float = READING_SIGMA_DEG) -> None:
+        """Fit the per-pose reading errors (HeadYaw, HeadPitch, torso roll, torso pitch) as well,
+        each with a prior of `sigma_deg`: a residual reading / sigma * `prior_px` per reading (the
+        point noise in pixels, so that the prior weighs as a measurement of that sigma)."""
+        self.model_readings = True
+        self.reading_prior_px = float(prior_px)
+        self.reading_sigma = math.radians(sigma_deg)
+
+    def _apply_readings(self, r: np.ndarray) -> None:
+        r = np.asarray(r, dtype=float).reshape(self.n_groups, len(READINGS))
+        if np.array_equal(r, self.readings):
+            return
+        self.readings = r.copy()
+        for k, o in enumerate(self.observations):
+            s, d = self._shots[k], self.readings[self.group_of[k]]
+            o.shot = s if not d.any() else dataclasses.replace(
+                s, **{f: getattr(s, f) + float(v) for f, v in zip(READING_FIELDS, d, strict=True)})
 
     @property
     def pose_names(self) -> tuple[str, ...]:
@@ -214,8 +270,11 @@ class LineProblem:
         out = dict(self.fixed)
         for n, v in zip(self.names, x[:len(self.names)], strict=True):
             out[n] = float(v)
-        if x.size == self.n_params and np.any(x[len(self.names):] != self.pose_correction[:self.n_pose]):
-            self._set_pose(x[len(self.names):])
+        g = self.n_global
+        if x.size >= g and np.any(x[len(self.names):g] != self.pose_correction[:self.n_pose]):
+            self._set_pose(x[len(self.names):g])
+        if self.model_readings and x.size == self.n_params:
+            self._apply_readings(x[g:])
         return out
 
     def _camera(self, k: int, offsets: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
@@ -322,7 +381,49 @@ class LineProblem:
     def residuals(self, x: np.ndarray) -> np.ndarray:
         self.evaluations += 1
         off = self.offsets(x)
-        return np.concatenate([self.distances(k, off) for k in range(len(self.observations))])
+        r = [self.distances(k, off) for k in range(len(self.observations))]
+        if self.model_readings:
+            r.append(self.readings.ravel() / self.reading_sigma * self.reading_prior_px)
+        return np.concatenate(r)
+
+    def jacobian(self, x: np.ndarray, step: float = 1e-6, central: bool = False) -> np.ndarray:
+        """Finite-difference Jacobian of `residuals`; the per-pose readings of all poses are
+        stepped together (a pose's readings move only its own images and its prior), so the
+        readings cost 4 evaluations, not 4 per pose."""
+        x = np.asarray(x, dtype=float)
+        r0 = None if central else self.residuals(x)
+        n, g = len(x), self.n_global
+        J = None
+
+        def diff(idx: np.ndarray, h: float) -> np.ndarray:
+            xp = x.copy()
+            xp[idx] += h
+            rp = self.residuals(xp)
+            if central:
+                xm = x.copy()
+                xm[idx] -= h
+                return (rp - self.residuals(xm)) / (2 * h)
+            return (rp - r0) / h
+
+        for i in range(g):
+            h = step * max(1.0, abs(float(x[i])))
+            col = diff(np.array([i]), h)
+            if J is None:
+                J = np.zeros((len(col), n))
+            J[:, i] = col
+        if n > g:
+            rows = np.cumsum([0] + [int(m.sum()) for m in self.masks])
+            nr = len(READINGS)
+            prior0 = rows[-1]
+            for j in range(nr):
+                idx = g + np.arange(self.n_groups) * nr + j
+                col = diff(idx, step)
+                for k in range(len(self.observations)):
+                    c = g + self.group_of[k] * nr + j
+                    J[rows[k]:rows[k + 1], c] = col[rows[k]:rows[k + 1]]
+                J[prior0 + idx - g, idx] = col[prior0 + idx - g]
+            self.offsets(x)
+        return J
 
     def ground_points(self, k: int, offsets: Mapping[str, float], pixels: np.ndarray | None = None) -> np.ndarray:
         """Line points projected onto the floor, robot frame (N, 2); NaN above the horizon."""
@@ -364,6 +465,11 @@ class Observability:
     correlated_with: dict[str, tuple[str, float]]
     noise_px: float
     condition: float = float("nan")  # of the Jacobian with unit-norm columns (scale-free; 1 = orthogonal)
+    corr: np.ndarray | None = None  # full correlation matrix, rows/columns in std_deg's order
+
+    def correlation(self, a: str, b: str) -> float:
+        names = list(self.std_deg)
+        return float(self.corr[names.index(a), names.index(b)]) if self.corr is not None else float("nan")
 
     def to_dict(self) -> dict:
         return {n: {"std_deg": round(self.std_deg[n], 5), "correlated_with": self.correlated_with[n][0],
@@ -387,6 +493,11 @@ class LineCalibration:
     yaw_drift: float | None = None  # fitted yaw drift of the robot during the collection [rad/s]
     height_error: float = 0.0  # fitted camera height error (actual - modelled) [m]
     shots_without_lines: list[str] = field(default_factory=list)
+    readings: str = "fixed"  # `modelled`: per-pose reading errors fitted (prior READING_SIGMA_DEG)
+    reading_rms_deg: dict[str, float] | None = None  # RMS of the fitted per-pose reading errors [deg]
+    # per head pose: its images and the fitted reading errors (true - recorded) [deg] in READINGS order
+    pose_readings: list[tuple[list[str], list[float]]] = field(default_factory=list)
+    pan_yaw_correlation: dict[str, float] = field(default_factory=dict)  # camera -> corr(CameraPan_c, PoseYaw)
     evaluations: int = 0
 
 
@@ -410,19 +521,17 @@ def _split(problem: LineProblem, offsets: Mapping[str, float], judge: Mapping[st
 
 
 def observability(problem: LineProblem, x: np.ndarray, noise_px: float) -> Observability:
-    r0 = problem.residuals(x)
-    cols = []
-    for i in range(len(x)):
-        dx = np.zeros_like(x)
-        dx[i] = 1e-5
-        cols.append((problem.residuals(x + dx) - problem.residuals(x - dx)) / 2e-5)
-    J = np.column_stack(cols)
-    del r0
+    """Standard deviations and strongest correlations of the offsets and the nuisance pose (with
+    modelled readings: marginal over the per-pose readings, whose priors are in the Jacobian)."""
+    J = problem.jacobian(x, step=1e-5, central=True)
+    g = problem.n_global
     JtJ = J.T @ J
     try:
         cov = np.linalg.pinv(JtJ, rcond=1e-12) * noise_px**2
     except np.linalg.LinAlgError:
         cov = np.full((len(x), len(x)), np.inf)
+    cov = cov[:g, :g]
+    J = J[:, :g]
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
     corr = cov / np.maximum(np.outer(std, std), 1e-300)
     names = problem.names + problem.pose_names
@@ -438,7 +547,7 @@ def observability(problem: LineProblem, x: np.ndarray, noise_px: float) -> Obser
     svn = np.linalg.svd(J / np.maximum(np.linalg.norm(J, axis=0), 1e-300), compute_uv=False)
     cond = float(svn[0] / svn[-1]) if svn.size and svn[-1] > 0 else math.inf
     return Observability({n: float(s if n in ("PoseX", "PoseY", "PoseZ") else math.degrees(s))
-                          for n, s in zip(names, std, strict=True)}, partner, noise_px, cond)
+                          for n, s in zip(names, std, strict=True)}, partner, noise_px, cond, corr)
 
 
 def _grid_init(problem: LineProblem, start: dict[str, float]) -> dict[str, float]:
@@ -499,8 +608,13 @@ def build_line_observations(shot_set, detector: LineDetectorParams | None = None
 
 
 def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
-                    observations: Sequence[LineObservation] | None = None) -> LineCalibration:
-    """Fit the chosen offsets to a field-line shot set (see the module docstring)."""
+                    observations: Sequence[LineObservation] | None = None,
+                    readings: str = DEFAULT_READING_MODEL) -> LineCalibration:
+    """Fit the chosen offsets to a field-line shot set (see the module docstring). `readings`:
+    `modelled` (default) fits every head pose's reading errors with their prior, `fixed` takes the
+    recorded readings as exact (the previous model: per-pose errors then reach the offsets)."""
+    if readings not in READING_MODELS:
+        raise InputError(f"--readings: {readings!r} (use {', '.join(READING_MODELS)})")
     if shot_set.kind != "lines":
         raise InputError(f"{shot_set.source}: not a field-line shot set (kind {shot_set.kind!r}); use --method chessboard")
     names = parameter_set(params)
@@ -538,7 +652,7 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
     res = least_squares(problem.residuals, x0, bounds=(lo, hi), loss="soft_l1", f_scale=1.0, x_scale=xs,
                         diff_step=1e-6, max_nfev=200)
     x = res.x
-    for _ in range(2):  # drop outliers, refit
+    for rnd in range(2):  # drop outliers, refit
         off = problem.offsets(x)
         problem.select_points(off)
         d = [problem.distances(k, off) for k in range(len(problem.observations))]
@@ -548,12 +662,22 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
         for k in range(len(problem.observations)):
             idx = np.flatnonzero(problem.masks[k])
             problem.masks[k][idx[d[k] > cut]] = False
-        res = least_squares(problem.residuals, x, bounds=(lo, hi), loss="soft_l1", f_scale=1.0, x_scale=xs,
-                            diff_step=1e-6, max_nfev=200)
+        if rnd == 0 and readings == "modelled":  # from here on the per-pose readings are fitted too
+            problem.enable_readings(prior_px=max(sigma, 0.05))
+            rb = math.radians(READING_LIMIT_DEG)
+            nr = problem.readings.size
+            x = np.concatenate([x, np.zeros(nr)])
+            lo, hi = np.concatenate([lo, np.full(nr, -rb)]), np.concatenate([hi, np.full(nr, rb)])
+            xs = np.concatenate([xs, np.full(nr, problem.reading_sigma)])
+        jac = problem.jacobian if problem.model_readings else "2-point"
+        res = least_squares(problem.residuals, x, jac=jac, bounds=(lo, hi), loss="soft_l1", f_scale=1.0,
+                            x_scale=xs, diff_step=1e-6, max_nfev=200)
         x = res.x
     off = problem.offsets(x)
     r = np.concatenate([problem.distances(k, off) for k in range(len(problem.observations))])
     noise = max(float(np.sqrt(np.mean(r**2))) if r.size else 1.0, 0.05)
+    if problem.model_readings:  # the prior's weight and the covariance's noise: the same figure
+        problem.reading_prior_px = noise
     ob = observability(problem, x, noise)
     # points are not independent along a line (neighbouring scan lines see the same edge):
     # the standard deviations are a lower bound; judged against MAX_STD_DEG
@@ -573,15 +697,24 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
                          f"RMS {noise:.1f} px): the robot is not at the stated pose (robot_pose in the shot set), or the "
                          f"parameter set cannot represent this robot's offsets (try --params hulks9)")
     final = problem.offsets(x)
-    fitted_pose = problem.pose_correction.copy()
-    problem._set_pose(np.zeros(5))  # before: stated pose, no offsets
+    fitted_pose, fitted_readings = problem.pose_correction.copy(), problem.readings.copy()
+    problem._set_pose(np.zeros(5))  # before: stated pose, recorded readings, no offsets
+    problem._apply_readings(np.zeros_like(fitted_readings))
     before = _split(problem, zero, final)
     problem._set_pose(fitted_pose)
+    problem._apply_readings(fitted_readings)
     after = _split(problem, final, final)
+    reading_rms = ({n: math.degrees(float(np.sqrt(np.mean(fitted_readings[:, i] ** 2))))
+                    for i, n in enumerate(READINGS)} if problem.model_readings else None)
     return LineCalibration(names, {n: final[n] for n in PARAMS}, ob, before[1], after[1], before[2], after[2],
                            float(before[0]), float(after[0]), int(sum(m.sum() for m in problem.masks)),
                            len(problem.observations), pose_correction=(dx, dy, dyaw), yaw_drift=drift, height_error=dz,
-                           shots_without_lines=empty,
+                           shots_without_lines=empty, readings=readings, reading_rms_deg=reading_rms,
+                           pose_readings=[([o.shot.image for k, o in enumerate(problem.observations) if problem.group_of[k] == g],
+                                           [math.degrees(float(v)) for v in fitted_readings[g]])
+                                          for g in range(problem.n_groups)] if problem.model_readings else [],
+                           pan_yaw_correlation={n.rsplit("_", 1)[1]: ob.correlation(n, "PoseYaw")
+                                                for n in names if n.startswith("CameraPan")},
                            evaluations=problem.evaluations)
 
 

@@ -40,6 +40,7 @@ OWN_BODY_M = 0.25
 MAX_RANGE_M = 5.0  # farther lines are a few pixels thin: not counted
 SAMPLE_M = 0.05
 STAND_HEIGHT_M = 0.33  # nominal torso height for the plan (the plan tolerates cm)
+CAMERA_TILT_RAD = {"top": math.radians(1.2), "bottom": math.radians(39.7)}  # mounting tilts (robot model)
 
 
 def _ground_samples(fld: Field) -> np.ndarray:
