@@ -5,9 +5,16 @@ camera-matrix stage's errors against the day's target: every camera offset <= 0.
 
     naokit bench camera_lines_day --args="--seeds 1 2 3"
     naokit bench camera_lines_day --args="--seeds 1 2 3 21 22 23 --jobs 2"   # + the day bench's robots
+    naokit bench camera_lines_day --args="--seeds 1 2 3 21 22 23 36 37 38 39 40 41 --jobs 2"
 
 Robot seeds 1-3 are the day's (held out: the sweep and the solver were chosen on robots 3, 5, 7 of
-`camera_lines_bench`, a different robot family). Errors are against the truth in the fitted
+`camera_lines_bench`, a different robot family); `DAY_SEEDS` (1-3, 21-23) are the robots this
+benchmark reported before (their pan errors - robots 1 and 21 - motivated the per-pose readings
+model: they are no longer held out for it), every other seed is reported as "fresh" (36-41: day
+robots no benchmark had used). Beside the day's estimate (readings modelled, the default) the same
+images are refitted by `naokit camera calibrate DIR --readings fixed` (the previous model) - the
+before/after on identical shots - and each camera pan's correlation with the robot's yaw is shown
+for both. Hard robots (a camera mounting offset above `HARD_DEG`) are tabulated apart. Errors are against the truth in the fitted
 parameterisation (`naokit.vision.matrix.lines.equivalent_line_truth`: the mounting faults plus what
 BodyRoll/BodyTilt also carry - the accelerometer bias's tilt and a HeadYaw offset on the leaning
 torso); the column "mounting only" judges the same estimate against the mounting faults alone, to
@@ -35,58 +42,105 @@ def _options(ap) -> None:
     ap.add_argument("--jobs", type=cc.positive_int(2), default=1, help="robots at a time (processes, at most 2)")
 
 
+DAY_SEEDS = (1, 2, 3, 21, 22, 23)
+HARD_DEG = 4.0  # as camera_lines_bench: a camera mounting offset above this is the tail of real heads
+
+
 def _day(seed: int, realism: str, progress) -> tuple:
     progress(f"camera stages of robot seed {seed} ...")
     with tempfile.TemporaryDirectory(prefix="naokit-cam-") as tmp:
         t0 = time.perf_counter()
+        day = Path(tmp) / "day"
         proc = subprocess.run([sys.executable, "-m", "naokit", "day", "--robot", "sim", "--robot-seed", str(seed),
-                               "--realism", realism, "--out", str(Path(tmp) / "day"), "--only",
+                               "--realism", realism, "--out", str(day), "--only",
                                "camera-settings", "camera-matrix", "--json"], capture_output=True, text=True)
-        return proc, time.perf_counter() - t0
+        wall = time.perf_counter() - t0
+        shots = day / "camera-matrix" / "shots"
+        fixed = None
+        if proc.returncode == 0 and shots.is_dir():  # the previous model on the same images
+            f = subprocess.run([sys.executable, "-m", "naokit", "camera", "calibrate", str(shots), "--readings", "fixed",
+                                "--params", "hulks9", "--calibration", str(Path(tmp) / "fixed.toml"),
+                                "--out", str(Path(tmp) / "fixed"), "--no-overlays", "--json"],
+                               capture_output=True, text=True)
+            try:
+                fixed = json.loads(f.stdout) if f.returncode == 0 else {"error": (f.stderr.strip().splitlines() or ["?"])[-1]}
+            except json.JSONDecodeError:
+                fixed = {"error": "no JSON"}
+        return proc, wall, fixed
+
+
+def _pan_corr(d: dict) -> float | None:
+    c = d.get("pan_yaw_correlation") or {}
+    return round(max(abs(v) for v in c.values()), 3) if c else None
 
 
 def run(args, progress) -> dict:
     from concurrent.futures import ThreadPoolExecutor
 
-    rows, stages = [], []
+    rows, stages, summary_in = [], [], []
     with ThreadPoolExecutor(args.jobs) as pool:  # each robot's day is its own process
         days = list(pool.map(lambda s: _day(s, args.realism, progress), args.seeds))
-    for seed, (proc, wall) in zip(args.seeds, days, strict=True):
+    for seed, (proc, wall, fixed) in zip(args.seeds, days, strict=True):
         try:
             day = json.loads(proc.stdout)
         except json.JSONDecodeError:
             day = {"error": (proc.stderr.strip().splitlines() or ["no output"])[-1]}
         cm = next((s for s in day.get("stages", []) if s.get("name") == "camera-matrix"), {})
-        cm = {**cm, "seed": seed, "bench_wall_seconds": round(wall, 1)}
+        cm = {**cm, "seed": seed, "bench_wall_seconds": round(wall, 1), "fixed_readings": fixed}
         stages.append(cm)
+        group = "day" if seed in DAY_SEEDS else "fresh"
         if "offset_error_deg" not in cm:
-            rows.append([seed, cm.get("status", "failed"), day.get("error", cm.get("error", "-")), "", "", "", "", ""])
+            rows.append([seed, group, cm.get("status", "failed"), day.get("error", cm.get("error", "-")),
+                         "", "", "", "", "", "", ""])
             continue
         err = cm["offset_error_deg"]
         mount = max(abs(cm["estimated_deg"][n] - cm["mounting_deg"][n]) for n in err)
         worst = max(err, key=lambda n: abs(err[n]))
-        pans = [n for n in err if "Pan" in n]
-        corr = max(abs(cm["observability"][n]["correlation"]) for n in pans)
-        rows.append([seed, round(cm["max_offset_error_deg"], 3), f"{worst} {err[worst]:+.3f}",
-                     round(cm["rms_offset_error_deg"], 3), round(mount, 3), round(corr, 3),
-                     round(cm["robot_seconds"], 1), len(cm.get("shots_without_lines", []))])
-    table = {"name": "day_camera", "title": f"The day's camera-matrix stage (field lines, hulks9, planned sweep) on "
-             f"the day's robots {', '.join(map(str, args.seeds))} (realism {args.realism}; target: every offset "
-             "<= 0.1 deg)",
-             "columns": ["robot seed", "worst offset error [deg]", "worst parameter", "RMS error [deg]",
-                         "worst vs mounting only [deg]", "max |corr(pan, robot yaw)|", "robot seconds",
+        hard = max(abs(v) for n, v in cm["mounting_deg"].items() if n.startswith("Camera")) > HARD_DEG
+        fixed_worst = None
+        if fixed and "offsets_deg" in fixed and fixed.get("true_offsets_deg"):
+            fixed_worst = round(max(abs(fixed["offsets_deg"][n] - fixed["true_offsets_deg"][n]) for n in fixed["params"]), 3)
+        corr = _pan_corr(cm)
+        if corr is None:  # a result of the previous code: the strongest partner's correlation
+            corr = round(max(abs(cm["observability"][n]["correlation"]) for n in err if "Pan" in n), 3)
+        rows.append([seed, group + (", hard" if hard else ""), round(cm["max_offset_error_deg"], 3),
+                     f"{worst} {err[worst]:+.3f}", round(cm["rms_offset_error_deg"], 3), round(mount, 3), fixed_worst,
+                     corr, _pan_corr(fixed or {}), round(cm["robot_seconds"], 1), len(cm.get("shots_without_lines", []))])
+        summary_in.append((group, hard, cm["max_offset_error_deg"], fixed_worst))
+    table = {"name": "day_camera", "title": f"The day's camera-matrix stage (field lines, hulks9, planned sweep, per-pose "
+             f"readings modelled) on the day's robots {', '.join(map(str, args.seeds))} (realism {args.realism}; "
+             "target: every offset <= 0.1 deg); 'readings fixed' = the previous model refitted on the same images",
+             "columns": ["robot seed", "set", "worst offset error [deg]", "worst parameter", "RMS error [deg]",
+                         "worst vs mounting only [deg]", "worst, readings fixed [deg]",
+                         "max |corr(pan, robot yaw)|", "max |corr(pan, robot yaw)|, readings fixed", "robot seconds",
                          "images without lines"],
              "rows": rows}
+    srows = []
+    for group in ("day", "fresh"):
+        for hard in (False, True):
+            sel = [r for r in summary_in if r[0] == group and r[1] == hard]
+            if not sel:
+                continue
+            fx = [r[3] for r in sel if r[3] is not None]
+            srows.append([group, "hard" if hard else "easy", len(sel), round(max(r[2] for r in sel), 3),
+                          f"{sum(1 for r in sel if r[2] <= 0.1)}/{len(sel)}",
+                          round(max(fx), 3) if fx else None, f"{sum(1 for v in fx if v <= 0.1)}/{len(fx)}" if fx else None])
+    summary = {"name": "day_camera_summary", "title": "The day's camera-matrix stage per robot set (day: robots "
+               f"{', '.join(map(str, DAY_SEEDS))} reported before; fresh: never used before; hard: a camera offset > "
+               f"{HARD_DEG:g} deg)",
+               "columns": ["robots", "case", "count", "worst offset error [deg]", "every offset <= 0.1 deg",
+                           "worst, readings fixed [deg]", "every offset <= 0.1 deg, readings fixed"],
+               "rows": srows}
     return {"command": "naokit bench camera_lines_day --args=\"--seeds " + " ".join(map(str, args.seeds)) + "\"",
             "seeds": list(args.seeds), "realism": args.realism,
             "scene_set": "the day's simulated robots (SimDayRobot: venue light, camera offsets uniform +-3 deg, "
                          "encoder offsets N(0, 1 deg)), hsl2026-small, standard pose", "stages": stages,
-            "tables": [table]}
+            "day_seeds": list(DAY_SEEDS), "tables": [table, summary]}
 
 
 def _text(res: dict) -> str:
-    t = res["tables"][0]
-    return "\n".join([t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"])])
+    return "\n\n".join("\n".join([t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"])])
+                       for t in res["tables"])
 
 
 if __name__ == "__main__":
