@@ -74,3 +74,14 @@ def test_unknown_parameter_set(tmp_path, capsys):
     d = _set(tmp_path, _green(2))
     assert main(["camera", "calibrate", str(d), "--params", "bhuman7"]) == 2
     assert "unknown" in capsys.readouterr().err
+
+
+def test_unknown_readings_model_and_api_refusal(tmp_path, capsys):
+    d = _set(tmp_path, _green(2))
+    assert main(["camera", "calibrate", str(d), "--readings", "guessed"]) == 2
+    err = capsys.readouterr().err
+    assert "--readings" in err and "Traceback" not in err
+    from naokit.vision.matrix.lines import calibrate_lines
+
+    with pytest.raises(InputError, match="--readings"):
+        calibrate_lines(load_shot_set(d), "hulks9", readings="guessed")

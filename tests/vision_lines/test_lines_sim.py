@@ -53,3 +53,23 @@ def test_degenerate_parameter_set_is_refused(line_set, capsys):
                  str(line_set / "other.toml")]) == 2
     assert "degenerate parameter set" in capsys.readouterr().err
     assert not (line_set / "other.toml").exists()
+
+
+def test_fitted_per_pose_readings_follow_the_true_reading_errors(line_set):
+    """The readings model's per-pose HeadYaw / HeadPitch errors against the simulator's truth
+    (true joint angle - recorded reading, per pose; the constant part is the encoder offset, which
+    the robot yaw and the camera tilts carry, so both are compared without their means)."""
+    from naokit.vision.matrix.lines import calibrate_lines
+    from naokit.vision.matrix.shots import load_shot_set
+
+    ss = load_shot_set(line_set)
+    truth = {s["image"]: s["head_true_rad"] for s in json.loads((line_set / "ground_truth.json").read_text())["shots"]}
+    recorded = {s.image: (s.head_yaw, s.head_pitch) for s in ss.shots}
+    res = calibrate_lines(ss, "hulks9")
+    assert res.readings == "modelled" and len(res.pose_readings) >= 10
+    fitted = np.array([r[:2] for _, r in res.pose_readings])
+    true = np.array([[math.degrees(truth[imgs[0]][i] - recorded[imgs[0]][i]) for i in range(2)]
+                     for imgs, _ in res.pose_readings])
+    true -= true.mean(axis=0)
+    assert np.corrcoef(fitted[:, 0], true[:, 0])[0, 1] > 0.6  # HeadYaw: the pans' nuisance
+    assert np.corrcoef(fitted[:, 1], true[:, 1])[0, 1] > 0.3

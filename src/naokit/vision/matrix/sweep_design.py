@@ -126,6 +126,8 @@ def predict(fld: Field, robot_pose: tuple[float, float, float], poses: Sequence[
     noise = noise or PoseNoise()
     names = parameter_set(params)
     obs = _design_shots(fld, robot_pose, poses, intrinsics, seconds_per_pose, torso_pitch)
+    seen = {o.shot.camera for o in obs}  # a camera without images has no parameters to predict
+    names = tuple(n for n in names if not n.startswith("Camera") or n.rsplit("_", 1)[1] in seen)
     prob = LineProblem(obs, fld, robot_pose, names)
     x0 = np.zeros(prob.n_params)
     J = _jac(prob.residuals, x0)
