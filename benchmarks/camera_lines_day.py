@@ -6,6 +6,7 @@ camera-matrix stage's errors against the day's target: every camera offset <= 0.
     naokit bench camera_lines_day --args="--seeds 1 2 3"
     naokit bench camera_lines_day --args="--seeds 1 2 3 21 22 23 --jobs 2"   # + the day bench's robots
     naokit bench camera_lines_day --args="--seeds 1 2 3 21 22 23 36 37 38 39 40 41 --jobs 2"
+    naokit bench camera_lines_day --args="--seeds 1 21 --jobs 2 --work out/camdays"   # resumable
 
 Robot seeds 1-3 are the day's (held out: the sweep and the solver were chosen on robots 3, 5, 7 of
 `camera_lines_bench`, a different robot family); `DAY_SEEDS` (1-3, 21-23) are the robots this
@@ -40,32 +41,63 @@ def _options(ap) -> None:
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="the simulated robot's realism (default: realistic, the day's default)")
     ap.add_argument("--jobs", type=cc.positive_int(2), default=1, help="robots at a time (processes, at most 2)")
+    ap.add_argument("--work", type=cc.output_dir, default=None, metavar="DIR",
+                    help="keep each robot's day folder in DIR/robot-S; a rerun reuses a robot whose camera-matrix "
+                         "stage finished there (resumable; default: temporary folders)")
 
 
 DAY_SEEDS = (1, 2, 3, 21, 22, 23)
 HARD_DEG = 4.0  # as camera_lines_bench: a camera mounting offset above this is the tail of real heads
 
 
-def _day(seed: int, realism: str, progress) -> tuple:
+def _finished(day: Path) -> subprocess.CompletedProcess | None:
+    """A robot whose camera-matrix stage finished in `day` (a kept folder): its stages as `naokit day
+    --json` prints them."""
+    stages = []
+    for name in ("camera-settings", "camera-matrix"):
+        f = day / "stages" / f"{name}.json"
+        try:
+            st = json.loads(f.read_text())
+        except (OSError, json.JSONDecodeError):
+            return None
+        if st.get("status") != "ok":
+            return None
+        stages.append({"name": st["name"], "status": st["status"], "wall_seconds": st.get("wall_seconds"),
+                       "cpu_seconds": st.get("cpu_seconds"), "summary": st.get("summary"), **(st.get("numbers") or {})})
+    return subprocess.CompletedProcess([], 0, json.dumps({"stages": stages, "reused": str(day)}), "")
+
+
+def _day(seed: int, realism: str, progress, work: str | None = None) -> tuple:
     progress(f"camera stages of robot seed {seed} ...")
     with tempfile.TemporaryDirectory(prefix="naokit-cam-") as tmp:
+        base = Path(work) / f"robot-{seed}" if work else Path(tmp)
+        base.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
-        day = Path(tmp) / "day"
-        proc = subprocess.run([sys.executable, "-m", "naokit", "day", "--robot", "sim", "--robot-seed", str(seed),
-                               "--realism", realism, "--out", str(day), "--only",
-                               "camera-settings", "camera-matrix", "--json"], capture_output=True, text=True)
+        day = base / "day"
+        proc = _finished(day) if work else None
+        if proc is None:
+            proc = subprocess.run([sys.executable, "-m", "naokit", "day", "--robot", "sim", "--robot-seed", str(seed),
+                                   "--realism", realism, "--out", str(day), "--only",
+                                   "camera-settings", "camera-matrix", "--json"], capture_output=True, text=True)
         wall = time.perf_counter() - t0
         shots = day / "camera-matrix" / "shots"
         fixed = None
-        if proc.returncode == 0 and shots.is_dir():  # the previous model on the same images
+        kept = base / "fixed.json"
+        if work and kept.is_file():
+            fixed = json.loads(kept.read_text())
+        elif proc.returncode == 0 and shots.is_dir():  # the previous model on the same images
             f = subprocess.run([sys.executable, "-m", "naokit", "camera", "calibrate", str(shots), "--readings", "fixed",
-                                "--params", "hulks9", "--calibration", str(Path(tmp) / "fixed.toml"),
-                                "--out", str(Path(tmp) / "fixed"), "--no-overlays", "--json"],
+                                "--params", "hulks9", "--calibration", str(base / "fixed.toml"),
+                                "--out", str(base / "fixed"), "--no-overlays", "--json"],
                                capture_output=True, text=True)
             try:
                 fixed = json.loads(f.stdout) if f.returncode == 0 else {"error": (f.stderr.strip().splitlines() or ["?"])[-1]}
             except json.JSONDecodeError:
                 fixed = {"error": "no JSON"}
+            if work and "error" not in fixed:
+                from naokit.fileio import atomic_write_json
+
+                atomic_write_json(kept, fixed)
         return proc, wall, fixed
 
 
@@ -79,8 +111,8 @@ def run(args, progress) -> dict:
 
     rows, stages, summary_in = [], [], []
     with ThreadPoolExecutor(args.jobs) as pool:  # each robot's day is its own process
-        days = list(pool.map(lambda s: _day(s, args.realism, progress), args.seeds))
-    for seed, (proc, wall, fixed) in zip(args.seeds, days, strict=True):
+        days = list(pool.map(lambda s: _day(s, args.realism, progress, args.work), args.seeds))
+    for seed, (proc, wall, fixed) in sorted(zip(args.seeds, days, strict=True), key=lambda t: t[0]):
         try:
             day = json.loads(proc.stdout)
         except json.JSONDecodeError:
@@ -131,8 +163,8 @@ def run(args, progress) -> dict:
                "columns": ["robots", "case", "count", "worst offset error [deg]", "every offset <= 0.1 deg",
                            "worst, readings fixed [deg]", "every offset <= 0.1 deg, readings fixed"],
                "rows": srows}
-    return {"command": "naokit bench camera_lines_day --args=\"--seeds " + " ".join(map(str, args.seeds)) + "\"",
-            "seeds": list(args.seeds), "realism": args.realism,
+    return {"command": "naokit bench camera_lines_day --args=\"--seeds " + " ".join(map(str, sorted(args.seeds))) + "\"",
+            "seeds": sorted(args.seeds), "realism": args.realism,
             "scene_set": "the day's simulated robots (SimDayRobot: venue light, camera offsets uniform +-3 deg, "
                          "encoder offsets N(0, 1 deg)), hsl2026-small, standard pose", "stages": stages,
             "day_seeds": list(DAY_SEEDS), "tables": [table, summary]}
