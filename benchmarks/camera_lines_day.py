@@ -140,7 +140,7 @@ def run(args, progress) -> dict:
                      corr, _pan_corr(fixed or {}), round(cm["robot_seconds"], 1), len(cm.get("shots_without_lines", []))])
         summary_in.append((group, hard, cm["max_offset_error_deg"], fixed_worst))
     table = {"name": "day_camera", "title": f"The day's camera-matrix stage (field lines, hulks9, planned sweep, per-pose "
-             f"readings modelled) on the day's robots {', '.join(map(str, args.seeds))} (realism {args.realism}; "
+             f"readings modelled) on the day's robots {', '.join(map(str, sorted(args.seeds)))} (realism {args.realism}; "
              "target: every offset <= 0.1 deg); 'readings fixed' = the previous model refitted on the same images",
              "columns": ["robot seed", "set", "worst offset error [deg]", "worst parameter", "RMS error [deg]",
                          "worst vs mounting only [deg]", "worst, readings fixed [deg]",
