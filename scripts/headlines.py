@@ -144,7 +144,7 @@ def _fastest(r: Results) -> str:
 
 
 def _push(r: Results) -> str:
-    return f"{r.cell('walk_push', 'push', 'impulse recovery + tilt compensation + step adjustment (default)', 'all')} survived"
+    return f"{r.cell('walk_push', 'push', 'lateral + impulse recovery + tilt compensation + step adjustment (default)', 'all')} survived"
 
 
 def _guard(r: Results) -> str:

@@ -67,6 +67,9 @@ def register(sub) -> None:
     from naokit.sim.realism import add_arguments as add_realism_args
 
     add_realism_args(gb, default="realistic")
+    from naokit.executor import add_executor_options
+
+    add_executor_options(gb)
     gb.set_defaults(func=_guard_bench)
 
     g = sub.add_parser("game", help="a small simulated game: GameController stand-in, team messages, decision")
@@ -239,9 +242,15 @@ def _guard_bench(args) -> int:
 
     if args.seconds <= 3.6:
         raise InputError("--seconds must be longer than 3.6 s (the push comes at 3.0-3.5 s)")
-    res = run_guard_bench(trials=args.trials, seconds=args.seconds, seed=args.seed, out_dir=Path(args.out),
-                          speed=args.speed / 1000.0, free_trials=args.free_trials,
-                          progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
+    from naokit.executor import executor_from_args
+
+    executor = executor_from_args(args, 2 * (args.trials + args.free_trials))
+    try:
+        res = run_guard_bench(trials=args.trials, seconds=args.seconds, seed=args.seed, out_dir=Path(args.out),
+                              speed=args.speed / 1000.0, free_trials=args.free_trials, executor=executor,
+                              progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
+    finally:
+        executor.close()
     res.command = (f"naokit behavior guard-bench --trials {args.trials} --free-trials {args.free_trials} "
                    f"--seconds {args.seconds:g} --speed {args.speed:g} --seed {args.seed} --realism {args.realism}")
     _emit(dataclasses.asdict(res), args.json, res.text())

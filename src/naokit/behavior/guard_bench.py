@@ -134,19 +134,30 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
 
 def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_dir: Path | None = None,
                     speed: float = 0.3, cfg: GuardConfig | None = None, free_trials: int = 5,
-                    force: float = PUSH_FORCE, progress=None) -> GuardBenchResult:
+                    force: float = PUSH_FORCE, progress=None, executor=None) -> GuardBenchResult:
+    """`executor` (naokit.executor, default serial) runs the independent walks; the results do
+    not depend on it (each walk is seeded)."""
+    from naokit.executor import Job
+    from naokit.walk.bench import _sweep
+
     cfg = cfg or GuardConfig()
     res = GuardBenchResult(True, speed=speed, force=force, trials=trials, free_trials=free_trials, guard=dict(vars(cfg)),
                            seeds=f"{seed * 1000}..{seed * 1000 + trials - 1} pushed, "
                                  f"{seed * 1000 + 500}..{seed * 1000 + 500 + free_trials - 1} undisturbed")
     rng = np.random.default_rng(seed)
     rows = {name: DirectionRow(name, 0, 0, 0, 0.0) for name, _ in DIRECTIONS}
+    plan = []
     for k in range(trials):
         name, d = DIRECTIONS[k % len(DIRECTIONS)]
-        t_push = 3.0 + float(rng.uniform(0.0, 0.5))
-        sd = seed * 1000 + k
-        f0, _, _, _ = _walk_once(force, d, t_push, False, sd, seconds, speed, cfg)
-        f1, _, st, _ = _walk_once(force, d, t_push, True, sd, seconds, speed, cfg)
+        plan.append((name, d, 3.0 + float(rng.uniform(0.0, 0.5)), seed * 1000 + k))
+    jobs = [Job(f"push/{k}/{g}", _walk_once, (force, d, t_push, g, sd, seconds, speed, cfg), seed=sd)
+            for k, (_n, d, t_push, sd) in enumerate(plan) for g in (False, True)]
+    free = [seed * 1000 + 500 + k for k in range(free_trials)]
+    jobs += [Job(f"free/{k}/{g}", _walk_once, (0.0, 0.0, math.inf, g, sd, seconds, speed, cfg), seed=sd)
+             for k, sd in enumerate(free) for g in (False, True)]
+    out = _sweep(jobs, executor, "guard-bench walk")
+    for k, (name, _d, _t, _sd) in enumerate(plan):
+        (f0, _, _, _), (f1, _, st, _) = out[2 * k], out[2 * k + 1]
         r = rows[name]
         r.trials += 1
         r.falls_without += f0
@@ -161,9 +172,7 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
     res.rows = [r for r in rows.values() if r.trials]
     v0, v1 = [], []
     for k in range(free_trials):
-        sd = seed * 1000 + 500 + k
-        f0, s0, _, _ = _walk_once(0.0, 0.0, math.inf, False, sd, seconds, speed, cfg)
-        f1, s1, st, _ = _walk_once(0.0, 0.0, math.inf, True, sd, seconds, speed, cfg)
+        (f0, s0, _, _), (f1, s1, st, _) = out[2 * trials + 2 * k], out[2 * trials + 2 * k + 1]
         res.free_falls_without += f0
         res.free_falls_with += f1
         res.false_stops += st

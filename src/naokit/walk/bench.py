@@ -5,9 +5,10 @@
 - `falls`: forward 50..300 mm/s, 100 mm/s sideways, 60 deg/s turning; N runs of T s each;
   falls and achieved speed (steady state, ground truth) against the request.
 - `push`: 20 N / 0.1 s pushes at random gait phases, from the right, left, behind and front:
-  the default engine (impulse recovery + swing-foot tilt compensation + capture-point step
-  adjustment), the previous default (without the impulse recovery), and (the reference, same
-  seeds) the ankle gyro feedback only.
+  the default engine (lateral and impulse recovery + swing-foot tilt compensation +
+  capture-point step adjustment), the previous default (without the lateral recovery), the one
+  before (without the impulse recovery either), and (the reference, same seeds) the ankle gyro
+  feedback only.
 - `deviation`: straight walks with zero and with factory encoder offsets (report 4.3.6).
 - `odometry`: odometry error after 3 m straight, zero and factory offsets.
 - `compute`: the engine's computation per control cycle (thread CPU time) as a fraction
@@ -121,17 +122,19 @@ def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1,
     rng = np.random.default_rng(seed)
     plan = [(3.0 + float(rng.uniform(0.0, 0.5)), dirs[i % len(dirs)], seed * 1000 + i) for i in range(trials)]
     rows = []
-    variants = (("impulse recovery + tilt compensation + step adjustment (default)", True, True, True),
-                ("tilt compensation + step adjustment (previous default)", True, True, False),
-                ("ankle gyro feedback only (reference)", False, False, False))
+    variants = (("lateral + impulse recovery + tilt compensation + step adjustment (default)", True, True, True, True),
+                ("impulse recovery + tilt compensation + step adjustment (previous default)", True, True, True, False),
+                ("tilt compensation + step adjustment", True, True, False, False),
+                ("ankle gyro feedback only (reference)", False, False, False, False))
     from naokit.executor import Job
 
     table = []
-    for label, tilt_comp, step_adj, impulse in variants:
+    for label, tilt_comp, step_adj, impulse, lateral in variants:
         p = WalkParams()
         p.balance.stepAdjustment = step_adj
         p.balance.swingTiltCompensation = tilt_comp
         p.balance.impulseRecovery = impulse
+        p.balance.lateralRecovery = lateral
         jobs = [Job(f"{label}/{k}", _push_trial, (speed, t, p, force_n, duration_s, d[1], s), seed=s)
                 for k, (t, d, s) in enumerate(plan)]
         results = _sweep(jobs, executor, "push trial")

@@ -53,6 +53,7 @@ from naokit.robot.postures import posture
 from naokit.units import wrap_angle
 from naokit.walk.footsteps import LEFT, RIGHT, Footstep, Pose2D, SpeedRequest
 from naokit.walk.gait import UNLIMITED_DOUBLE_SUPPORT, Gait, GaitFrame
+from naokit.walk.lateral_recovery import LateralRecovery
 from naokit.walk.odometry import Odometry, _rot_xy
 from naokit.walk.params import WalkParams
 from naokit.walk.push_recovery import ImpulseDetector, capture_step, omega
@@ -116,6 +117,7 @@ class WalkingEngine:
         b = self.params.balance
         self.impulse = ImpulseDetector(b.impulseAccel, b.impulseAccelEnd, min_dv=b.impulseMinDv)
         self._impulse_step = -10  # steps_taken at the last impulse recovery
+        self.lateral = LateralRecovery()  # sideways push recovery (naokit.walk.lateral_recovery)
         self._lag_mean: float | None = None  # running mean of measured - planned CoM along the heading [m]
         self._com_meas = np.zeros(2)  # CoM from the measured joints and IMU, plan frame [m]
         self._vel_meas = np.zeros(2)  # its velocity over the stance foot (low-passed) [m/s]
@@ -199,6 +201,7 @@ class WalkingEngine:
         com = self._measured_com_standing()
         self.gait = Gait(p, self.dt, feet, com)
         self.odometry = self.odometry.restarted()  # keeps the standstill gyro readings
+        self.lateral = LateralRecovery()
         self._gyro[:] = 0.0
         self._tilt_mean = None
         self._acc_mean = None
@@ -281,6 +284,8 @@ class WalkingEngine:
             self._impulse_recovery(frame, q_meas, imu)
         if p.balance.stepAdjustment:
             self._step_adjustment(frame, q_meas, imu)
+        if p.balance.lateralRecovery:
+            self.lateral.cycle(self, frame, imu)
 
         torso = self._torso_matrix(frame.com, frame.torso_yaw)
         torso_for = None
@@ -456,7 +461,8 @@ class WalkingEngine:
             return  # tilt's running mean is stale then (the body rocks back forward)
         # normal walking rocks the estimate by ~15 mm forward and ~10 mm sideways: only react
         # to clear disturbances, sideways and forward/backward separately
-        lateral = abs(e_body[1]) > p.balance.captureThreshold
+        lateral = abs(e_body[1]) > p.balance.captureThreshold and not (
+            p.balance.lateralRecovery and p.balance.lateralCaptureStep and self.lateral.active(g.steps_taken))
         forward = abs(e_body[0]) > 2.0 * p.balance.captureThreshold
         if not (lateral or forward):
             return

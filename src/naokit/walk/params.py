@@ -141,6 +141,20 @@ class BalanceParams:
     captureFollow: bool = False  # ... and set the planned CoM state to the measured one every cycle
     captureZmpBack: float = 0.04  # the stance sole holds the ZMP up to this far behind its ankle [m]
     captureZmpFront: float = 0.07  # ... and this far ahead (NAO sole: heel ~5 cm, toe ~10 cm) [m]
+    # lateral push recovery (naokit.walk.lateral_recovery): a sideways capture-point error beyond the
+    # threshold slows the walk at once and holds it slow for a few steps (tuned on lateral pushes,
+    # robot seeds 2000-2019, 3000-3019, 4000-4019: survived 47/60 without, 52/60 at 0.10 m/s, 53/60 at 0.15)
+    lateralRecovery: bool = True
+    lateralPushThreshold: float = 0.03  # lateral capture-point error (IMU) that marks a push [m]
+    lateralPushSpeed: float = 0.15  # walked forward speed right after it [m/s]
+    lateralHoldSteps: int = 4  # steps held at that speed before ramping back (limits.maxAccX)
+    # the LIPM capture step for the swing foot or the next step (needs impulseRecovery: its measured
+    # CoM); off: on the same 60 tuning pushes it survived 36/60 (the step adjustment's 6 cm steps: 53/60)
+    lateralCaptureStep: bool = False
+    lateralCaptureSteps: int = 2  # for this many steps after the push
+    lateralZmpIn: float = 0.02  # the stance sole holds the ZMP up to this far inside of its ankle [m]
+    lateralZmpOut: float = 0.03  # ... and this far outside (NAO sole ~9 cm wide) [m]
+    lateralMaxSeparation: float = 0.16  # widest capture step (feet apart sideways) [m]
 
 
 @dataclass
