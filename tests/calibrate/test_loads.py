@@ -132,3 +132,15 @@ def test_a_robot_no_shift_can_load_is_refused_before_anything_is_swept():
     start = true_calibration(Faults.from_seed(5))
     with pytest.raises(NotInTemplate, match="loads both soles"):
         second_posture(_pattern_faults(10.0, 0.0), 5, start, load_config(), math.radians(60.0))
+
+
+def test_edges_not_measured_are_null_in_json_not_nan():
+    """The day writes its stage files with allow_nan=False: an averaged reference's loads (never
+    measured) and an edge not found must come out as null (this crashed the day's legs stage)."""
+    import json
+
+    e = LoadEdges({}, shift=math.radians(0.5), opposite=(math.radians(-1.0), math.radians(2.0)))
+    j = e.to_json()
+    json.dumps(j, allow_nan=False)
+    assert j["loads_unadapted_N"] == [None, None] and j["common_edge_deg"] is None
+    assert j["opposite_middle_deg"] == pytest.approx(0.5)

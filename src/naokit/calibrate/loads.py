@@ -76,10 +76,15 @@ class LoadEdges:
         return 0.5 * (self.opposite[0] + self.opposite[1])
 
     def to_json(self) -> dict:
-        return {"shift_deg": math.degrees(self.shift), "opposite_edges_deg": [math.degrees(v) for v in self.opposite],
-                "opposite_middle_deg": math.degrees(self.middle), "common_edge_deg": math.degrees(self.common),
-                "evaluations": self.evaluations, "loads_unadapted_N": list(self.loads_unadapted),
-                "loads_adapted_N": list(self.loads_adapted)}
+        """JSON-safe: a figure not measured (NaN, e.g. the loads before an adaptation that was not
+        needed) is null."""
+        def num(v: float, deg: bool = True):
+            return (math.degrees(v) if deg else float(v)) if math.isfinite(v) else None
+
+        return {"shift_deg": num(self.shift), "opposite_edges_deg": [num(v) for v in self.opposite],
+                "opposite_middle_deg": num(self.middle), "common_edge_deg": num(self.common),
+                "evaluations": self.evaluations, "loads_unadapted_N": [num(v, False) for v in self.loads_unadapted],
+                "loads_adapted_N": [num(v, False) for v in self.loads_adapted]}
 
 
 class _Loads:

@@ -101,6 +101,7 @@ MAX_POINTS_PER_SHOT = 60  # in the grid search
 MAX_FIT_POINTS_PER_SHOT = 300  # in the least squares (evenly thinned)
 MAX_POSE_M = 0.25
 MAX_POSE_DEG = 8.0
+YAW_TWIN_CORRELATION = 0.99  # |corr| with the robot yaw beyond which a parameter is its twin
 # nuisance: actual - stated robot pose [m, m, rad], camera height error [m], yaw drift [rad/s]
 POSE = ("PoseX", "PoseY", "PoseYaw", "PoseZ", "PoseYawRate")
 MAX_HEIGHT_M = 0.02
@@ -686,6 +687,10 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
     drift = float(x[len(names) + 4]) if problem.fit_drift else None
     turned = 0.0 if drift is None else abs(math.degrees(drift)) * span  # over the collection
     moved = math.hypot(dx, dy) > MAX_POSE_M or turned > MAX_POSE_DEG
+    if not bad and not moved and noise <= MAX_RMS_PX and abs(math.degrees(dyaw)) > MAX_POSE_DEG:
+        # a good fit that turned the robot far: a parameter that nearly duplicates the robot's yaw
+        # (e.g. HeadPan) traded off against it - its lower-bound std hides what the fit shows
+        bad = [n for n in names if abs(ob.correlation(n, "PoseYaw")) > YAW_TWIN_CORRELATION]
     if bad and not moved and noise <= MAX_RMS_PX:  # fits well, but does not determine some parameters
         raise InputError("field-line calibration: the shots do not determine " + ", ".join(
             f"{n} (std {ob.std_deg[n]:.2f} deg, correlated {ob.correlated_with[n][1]:+.2f} with {ob.correlated_with[n][0]})"
