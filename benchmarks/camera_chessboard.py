@@ -137,7 +137,7 @@ def one_robot(seed: int) -> dict:
         ls, _ = shoot_lines(folder / "lines", seed, LineShootConfig(), faults=faults)
         try:
             r = calibrate_lines(ls, "hulks9")
-            errs, rms, worst = _common(r.offsets, truth, _sensor(ls))
+            errs, rms, worst = _common({n: r.offsets[n] for n in r.names}, truth, _sensor(ls))  # fitted only
             row["lines"] = {"rms_deg": rms, "worst_deg": worst, "errors_deg": errs, "px_after": r.rms_px_after,
                             "near_px_before": r.near_px_before, "near_px_after": r.near_px_after,
                             "far_px_before": r.far_px_before, "far_px_after": r.far_px_after}
