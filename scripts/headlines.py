@@ -160,20 +160,21 @@ def _getup(r: Results) -> str:
                       for side in ("front", "back"))
 
 
+def _odometry_groups(r: Results, table: str, before: str, after: str, halved: str) -> str:
+    """Per robot group (hard cases apart, the ", all" row left out): median before -> after, halved."""
+    t = r.table("walk_odometry_lut", table)
+    c = t["columns"]
+    i, j, h = c.index(before), c.index(after), c.index(halved)
+    return "; ".join(f"{row[0]} {row[1]}: median {row[i]} -> {row[j]} deg, halved {row[h]}"
+                     for row in t["rows"] if not row[0].endswith(", all"))
+
+
 def _lut(r: Results) -> str:
-    t = r.table("walk_odometry_lut", "summary")  # medians per robot group, hard cases apart
-    c = t["columns"]
-    i, j, h = c.index("without table [deg]"), c.index("with table [deg]"), c.index("halved")
-    return "; ".join(f"{row[0]} {row[1]}: median {row[i]} -> {row[j]} deg, halved {row[h]}"
-                     for row in t["rows"] if not row[0].endswith(", all"))
+    return _odometry_groups(r, "summary", "without table [deg]", "with table [deg]", "halved")
 
 
-def _gyro(r: Results) -> str:
-    t = r.table("walk_odometry_lut", "rotation_summary")  # the same walks, the rotation from the gyro
-    c = t["columns"]
-    i, j, h = c.index("odometry (legs) [deg]"), c.index("gyro rotation [deg]"), c.index("gyro halved")
-    return "; ".join(f"{row[0]} {row[1]}: median {row[i]} -> {row[j]} deg, halved {row[h]}"
-                     for row in t["rows"] if not row[0].endswith(", all"))
+def _gyro(r: Results) -> str:  # the same walks, the rotation from the gyro
+    return _odometry_groups(r, "rotation_summary", "odometry (legs) [deg]", "gyro rotation [deg]", "gyro halved")
 
 
 def _game(r: Results) -> str:
