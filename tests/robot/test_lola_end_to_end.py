@@ -82,10 +82,17 @@ def test_missing_socket_and_bad_urls(tmp_path, unused_tcp_port):
         open_robot(f"lola+tcp://127.0.0.1:{unused_tcp_port}")
 
 
-def _sat_down_not_fallen(body) -> bool:
-    """True for a robot resting in its crouch: torso upright within the fall tilt and well above
-    the floor (see the measured crouch heights below)."""
-    return body.torso_tilt() < body.config.fall_tilt and float(body.data.xpos[body._torso][2]) > 0.15
+def _sat_down_not_fallen(srv) -> bool:
+    """True for a robot that was resting in its crouch when its stiffness reached 0: torso upright
+    within the fall tilt, well above the floor, knees bent. Taken from the server's record of that
+    cycle (`ServerStats.relaxed`): the ideal simulated robot has no gear friction, so once limp it
+    folds up within ~0.5 s whatever its posture (a real NAO's gears hold the crouch), and the
+    wall-clock time between that cycle and the end of the test varies from run to run."""
+    rec = srv.stats.relaxed
+    assert rec is not None, "the stiffness never reached 0"
+    q = rec["joint_angles"]
+    return (rec["torso_tilt_rad"] < srv.robot.config.fall_tilt and rec["torso_height_m"] > 0.15
+            and min(q[JOINT_INDEX["LKneePitch"]], q[JOINT_INDEX["RKneePitch"]]) > 1.5)
 
 
 def test_missed_deadlines_trigger_the_safe_stop(served, cpu_headroom):
@@ -99,14 +106,15 @@ def test_missed_deadlines_trigger_the_safe_stop(served, cpu_headroom):
         for _ in range(400):
             r.step(1)
     r.close()
-    # the robot was taken to the crouch and its stiffness faded to 0 - it did not fall. A relaxed
-    # crouch rests with the torso 0.21-0.22 m high and tilted 20-35 deg, right at the standing
-    # robot's fall height (0.20 m, SimRobot.fallen), so "fell" here means what it does for a
-    # sitting robot: torso tilted past the fall tilt, or down near the floor (a NAO lying on its
-    # front or back has its torso about 0.05-0.08 m high).
+    # the robot was taken to the crouch and its stiffness faded to 0 - it did not fall. The crouch
+    # rests with the torso ~0.22 m high, right at the standing robot's fall height (0.20 m,
+    # SimRobot.fallen), so "fell" here means what it does for a sitting robot: torso tilted past
+    # the fall tilt, or down near the floor (a NAO lying on its front or back has its torso about
+    # 0.05-0.08 m high).
     assert float(np.max(srv._stiffness)) == 0.0
-    assert _sat_down_not_fallen(srv.robot)
-    assert srv.robot.joint_angles()[JOINT_INDEX["LKneePitch"]] > 1.5
+    assert _sat_down_not_fallen(srv)
+    # the crouch is the upright one (sit_posture: torso over the hips), not a backward lean
+    assert srv.stats.relaxed["torso_tilt_rad"] < np.radians(12.0)
 
 
 def test_close_sits_down_before_stiffness_off(served):
@@ -115,7 +123,7 @@ def test_close_sits_down_before_stiffness_off(served):
         r.command(r.joint_angles(), np.ones(26))
         r.step(10)
     assert float(np.max(srv._stiffness)) == 0.0
-    assert srv.robot.joint_angles()[JOINT_INDEX["RKneePitch"]] > 1.5 and _sat_down_not_fallen(srv.robot)
+    assert _sat_down_not_fallen(srv)
 
 
 def _scripted_lola(path, packets, hold_s=0.0):

@@ -64,14 +64,19 @@ SAFE_STIFFNESS = 0.6
 
 
 def sit_posture() -> np.ndarray:
-    """The crouch a NAO sits down into before its stiffness goes off (26,) [rad]."""
+    """The crouch a NAO sits down into before its stiffness goes off (26,) [rad].
+
+    Knees and ankles at their bend limits, the hips at -0.95 rad so that the torso stands
+    upright over them (IMU pitch ~0 deg in the simulator; the sum of the hip torques that hold
+    it 0.04 N m, against 1.15 N m and a torso leaning 16 deg back at the earlier -0.70 rad).
+    Teams' published sit-down postures put the hips at -0.86 to -1.01 rad for the same reason."""
     from naokit.robot.postures import posture
 
     q = posture("standStraight").angles
     for side in "LR":
         q[JOINT_INDEX[side + "HipYawPitch"]] = 0.0
         q[JOINT_INDEX[side + "HipRoll"]] = 0.0
-        q[JOINT_INDEX[side + "HipPitch"]] = -0.70
+        q[JOINT_INDEX[side + "HipPitch"]] = -0.95
         q[JOINT_INDEX[side + "KneePitch"]] = 2.11
         q[JOINT_INDEX[side + "AnklePitch"]] = -1.18
         q[JOINT_INDEX[side + "AnkleRoll"]] = 0.0

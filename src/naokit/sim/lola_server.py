@@ -120,6 +120,9 @@ class ServerStats:
     bad_commands: int = 0
     overruns: int = 0  # paced cycles whose physics made the packet leave late
     messages: list[str] = field(default_factory=list)
+    # the robot at the cycle its last joint's stiffness went to 0 (a safe stop's end):
+    # {"cycle", "torso_tilt_rad", "torso_height_m", "joint_angles"}; None while powered
+    relaxed: dict | None = None
 
 
 class LolaSimServer:
@@ -182,7 +185,10 @@ class LolaSimServer:
         if "Position" in cmd:
             self._targets = lp.to_port(cmd["Position"])
         if "Stiffness" in cmd:
+            was_powered = bool(np.any(self._stiffness > 0.0))
             self._stiffness = np.clip(lp.to_port(cmd["Stiffness"]), 0.0, 1.0)
+            if was_powered and not np.any(self._stiffness > 0.0):
+                self._record_relaxed()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # clamped targets: counted by the robot
             self.robot.command(self._targets, self._stiffness)
@@ -297,6 +303,16 @@ class LolaSimServer:
             return
         self.stats.packets += 1
         self._awaiting = True
+
+    def _record_relaxed(self) -> None:
+        """What the robot looked like when its motors went limp. The ideal simulated robot has
+        no gear friction, so with every stiffness at 0 it folds up within ~0.5 s even from a
+        balanced crouch (a real NAO's gear trains hold it); a safe stop is judged here, at the
+        cycle the stiffness reached 0, not at some later wall-clock moment."""
+        r = self.robot
+        self.stats.relaxed = {"cycle": int(self.stats.packets), "torso_tilt_rad": float(r.torso_tilt()),
+                              "torso_height_m": float(r.data.xpos[r._torso][2]),
+                              "joint_angles": np.asarray(r.joint_angles(), dtype=float).copy()}
 
     def _apply_pending(self) -> None:
         if not self._pending:
