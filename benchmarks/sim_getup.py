@@ -17,7 +17,7 @@ reached the floor the guard acted, stiffness lowered before the impact, head imp
 (MuJoCo contact force on the head sphere).
 
     nice .venv/bin/python benchmarks/sim_getup.py [--trials 10] [--seed 201] [--falls 3]
-        [--from front,back,left,right] [--split N] [--json]
+        [--from front,back,left,right] [--split N] [--also-seed N] [--json]
 """
 
 from __future__ import annotations
@@ -33,6 +33,8 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 
 STARTS = ("front", "back", "left", "right")
+GETUP_COLUMNS = ["laid down on", "trials", "successes", "median time [s]", "still so when the get-up began",
+                 "needed a side roll (stood)", "needed a sitting recovery (stood)", "more than one attempt", "seeds"]
 
 
 def options(ap) -> None:
@@ -41,6 +43,10 @@ def options(ap) -> None:
                     help="how the robot is laid down, a comma list (default: front,back,left,right)")
     ap.add_argument("--split", type=cc.int_range(0, 1000), default=0,
                     help="also count the first N seeds and the rest apart (table getup_split; default: 0 = off)")
+    ap.add_argument("--also-seed", dest="also_seed", type=cc.int_range(0, 10**6), default=0,
+                    help="also run the get-up trials on seeds N..N+trials-1, reported apart (tables getup_also and, "
+                         "with --split, getup_also_split), e.g. an earlier session's held-out set for continuity "
+                         "(default: 0 = off)")
     ap.add_argument("--falls", type=cc.int_range(0, 100), default=3, help="pushed falls per direction (default: 3)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="realism profile of the simulated robot (default: realistic)")
@@ -51,11 +57,18 @@ def options(ap) -> None:
 
 def run(a, progress) -> dict:
     from naokit.executor import Job, executor_from_args, run_jobs
-    from naokit.sim.getup import GetupTrial, fall_job, summarize, trial_job
+    from naokit.sim.getup import fall_job, trial_job
 
     seeds = range(a.seed, a.seed + a.trials)
+    also = range(a.also_seed, a.also_seed + a.trials) if a.also_seed else range(0)
+    if set(seeds) & set(also):
+        from naokit.errors import InputError
+
+        raise InputError(f"--also-seed: seeds {a.also_seed}..{a.also_seed + a.trials - 1} overlap the main set "
+                         f"{a.seed}..{a.seed + a.trials - 1}")
     dirs = ("front", "back", "left", "right")
-    jobs = [Job(f"getup-{side}-{s}", trial_job, (side, s, a.realism), seed=s) for side in a.starts for s in seeds]
+    jobs = [Job(f"getup-{side}-{s}", trial_job, (side, s, a.realism), seed=s) for side in a.starts
+            for s in list(seeds) + list(also)]
     jobs += [Job(f"fall-{d}-{int(g)}-{a.seed + k}", fall_job, (d, g, a.seed + k, a.realism), seed=a.seed + k)
              for d in dirs for g in (False, True) for k in range(a.falls)]
     progress(f"{len(jobs)} jobs: get-up from {', '.join(a.starts)} ({a.trials} trials each), "
@@ -70,26 +83,8 @@ def run(a, progress) -> dict:
         raise NaokitError(f"{len(sweep.failures)} trial(s) failed, first: {sweep.failures[0]['key']}: "
                           f"{sweep.failures[0]['error']}")
     out = dict(zip([j.key for j in jobs], sweep.results, strict=True))
-    rows, getups = [], {}
-    for side in a.starts:
-        r = summarize(side, [GetupTrial(**out[f"getup-{side}-{s}"]) for s in seeds], a.seed, a.realism)
-        getups[side] = r.to_json()
-        med = r.median_time_s
-        # hard cases apart: trials that needed a recovery from a side or from sitting, and how many of those stood
-        rolled = [t for t in r.runs if t.side_rolls]
-        sat = [t for t in r.runs if t.sit_ups]
-        rows.append([side, r.trials, r.successes, "-" if med is None else med,
-                     sum(1 for t in r.runs if t.detected == side),
-                     f"{len(rolled)} ({sum(t.success for t in rolled)} stood)",
-                     f"{len(sat)} ({sum(t.success for t in sat)} stood)",
-                     sum(1 for t in r.runs if t.attempts > 1), f"{a.seed}..{a.seed + a.trials - 1}"])
-    split_rows = []
-    if 0 < a.split < a.trials:
-        blocks = ((a.seed, a.seed + a.split - 1), (a.seed + a.split, a.seed + a.trials - 1), (a.seed, a.seed + a.trials - 1))
-        for side in a.starts:
-            runs = getups[side]["runs"]
-            split_rows.append([side] + [f"{sum(t['success'] for t in runs if lo <= t['seed'] <= hi)}/{hi - lo + 1}"
-                                        for lo, hi in blocks])
+    getups, rows, split_rows = _getup_tables(a, out, a.seed)
+    also_json, also_rows, also_split = _getup_tables(a, out, a.also_seed) if a.also_seed else ({}, [], [])
     falls, frows = [], []
     for direction in dirs:
         bare = [out[f"fall-{direction}-0-{a.seed + k}"] for k in range(a.falls)]
@@ -104,18 +99,29 @@ def run(a, progress) -> dict:
                       round(statistics.median(t["head_peak_force_n"] for t in bare), 1),
                       round(statistics.median(t["head_peak_force_n"] for t in safe), 1)])
     seeds = f"get-up {a.seed}..{a.seed + a.trials - 1}; falls {a.seed}..{a.seed + max(a.falls, 1) - 1}"
+    also_tables = []
+    if a.also_seed:
+        lo, hi = a.also_seed, a.also_seed + a.trials - 1
+        seeds += f"; get-up also on {lo}..{hi} (tables getup_also, getup_also_split)"
+        also_tables.append({"name": "getup_also", "title": f"Get-up in MuJoCo ({a.realism} profile, held-out seeds {lo}..{hi})",
+                            "columns": GETUP_COLUMNS, "rows": also_rows})
+        if also_split:
+            also_tables.append({"name": "getup_also_split",
+                                "title": f"Get-up successes by seed block ({a.realism} profile, held-out seeds {lo}..{hi})",
+                                "columns": ["laid down on", f"seeds {lo}..{lo + a.split - 1}", f"seeds {lo + a.split}..{hi}",
+                                            f"all {a.trials}"], "rows": also_split})
     return {
         "realism": a.realism, "seeds": seeds, "scene_set": "lying front/back/left/right on the hsl2026-small field; pushed falls",
         "target": ">= 9/10 from the front and from the back",
         "target_met": all(getups[k]["successes"] >= 0.9 * getups[k]["trials"] for k in ("front", "back") if k in getups)
         if any(k in getups for k in ("front", "back")) else None,
         "getup": getups, "falls": falls, "executor": sweep.executor,
+        **({"getup_also": also_json, "target_met_also": all(also_json[k]["successes"] >= 0.9 * also_json[k]["trials"]
+                                                            for k in ("front", "back") if k in also_json)}
+           if a.also_seed else {}),
         "tables": [
             {"name": "getup", "title": f"Get-up in MuJoCo ({a.realism} profile, held-out seeds {a.seed}..{a.seed + a.trials - 1})",
-             "columns": ["laid down on", "trials", "successes", "median time [s]", "still so when the get-up began",
-                         "needed a side roll (stood)", "needed a sitting recovery (stood)", "more than one attempt",
-                         "seeds"],
-             "rows": rows},
+             "columns": GETUP_COLUMNS, "rows": rows},
             {"name": "safe_fall", "title": f"Safe fall: pushed robots without and with the fall guard ({a.realism} profile)",
              "columns": ["fall", "pushes", "falls counted", "detected before the torso was down [s]",
                          "soft before the impact", "head peak force without [N]", "head peak force with [N]"],
@@ -123,8 +129,36 @@ def run(a, progress) -> dict:
         ] + ([{"name": "getup_split", "title": f"Get-up successes by seed block ({a.realism} profile, held-out seeds)",
                "columns": ["laid down on", f"seeds {a.seed}..{a.seed + a.split - 1}",
                            f"seeds {a.seed + a.split}..{a.seed + a.trials - 1}", f"all {a.trials}"],
-               "rows": split_rows}] if split_rows else []),
+               "rows": split_rows}] if split_rows else []) + also_tables,
     }
+
+
+def _getup_tables(a, out: dict, first: int) -> tuple[dict, list, list]:
+    """The get-up results of seeds first..first+trials-1: JSON per start, the getup table's rows, the split rows."""
+    from naokit.sim.getup import GetupTrial, summarize
+
+    seeds = range(first, first + a.trials)
+    rows, getups = [], {}
+    for side in a.starts:
+        r = summarize(side, [GetupTrial(**out[f"getup-{side}-{s}"]) for s in seeds], first, a.realism)
+        getups[side] = r.to_json()
+        med = r.median_time_s
+        # hard cases apart: trials that needed a recovery from a side or from sitting, and how many of those stood
+        rolled = [t for t in r.runs if t.side_rolls]
+        sat = [t for t in r.runs if t.sit_ups]
+        rows.append([side, r.trials, r.successes, "-" if med is None else med,
+                     sum(1 for t in r.runs if t.detected == side),
+                     f"{len(rolled)} ({sum(t.success for t in rolled)} stood)",
+                     f"{len(sat)} ({sum(t.success for t in sat)} stood)",
+                     sum(1 for t in r.runs if t.attempts > 1), f"{first}..{first + a.trials - 1}"])
+    split_rows = []
+    if 0 < a.split < a.trials:
+        blocks = ((first, first + a.split - 1), (first + a.split, first + a.trials - 1), (first, first + a.trials - 1))
+        for side in a.starts:
+            runs = getups[side]["runs"]
+            split_rows.append([side] + [f"{sum(t['success'] for t in runs if lo <= t['seed'] <= hi)}/{hi - lo + 1}"
+                                        for lo, hi in blocks])
+    return getups, rows, split_rows
 
 
 def text(result: dict) -> str:

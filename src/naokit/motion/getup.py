@@ -55,6 +55,13 @@ SETTLE_MAX_S = 1.0  # [s] at most this long waiting for the body to be still bet
 TIP_GATE_ENDS = True
 # the back motion ends with the robot tipped onto its front: chest down at least this far (IMU pitch)
 ROLLED_TILT = math.radians(25.0)
+# the tip onto the front goes on to the lying down the moment the IMU pitch passes this, while the body is
+# still rotating forwards (`KeyFrame.advance_above`), not after the tip frame's full second: held longer, the
+# piked posture either rolls the robot on over its head onto its back (torso tilt up to 150 deg) or, once the
+# rotation has stopped on hands and feet, the hip extension levers the torso back up to sitting (traced on tuning
+# seeds 400-449). On tuning seeds 400-449 and 1-40, 101-129 (back, realistic): 47/50 and 62/69 stood with 45 deg,
+# 45/50 and 63/69 with 55 deg, 45/50 and 61/69 with 70 deg, 32/50 and 35/40 (1-40) with no early advance
+TIP_ADVANCE = math.radians(45.0)
 # lying down after the tip: a torso that rocks back up (IMU pitch below this) ends the back motion - the
 # sitting recovery then catches it with the hands behind the hips and tips it again
 RISING_PITCH = math.radians(20.0)
@@ -173,7 +180,8 @@ def _back() -> list[KeyFrame]:
         KeyFrame(0.35, pose((0, 29), (-51.83, 2.17, 90, -2, 0, 0), (-65, 19.98, -78.68, 80.42, -9.49, 40.66)), s,
                  "frog legs"),
         KeyFrame(1.0, pose((0, -6.18), (-60, -15, 90, -23.59, 0, 0), (-65, 45, -83.75, 0, -67.85, -2.72)), s,
-                 "tip forwards", pitch_above=math.radians(65.0), max_hold=1.0, end_below=ROLLED_TILT if TIP_GATE_ENDS else None),
+                 "tip forwards", pitch_above=math.radians(65.0), max_hold=1.0, end_below=ROLLED_TILT if TIP_GATE_ENDS else None,
+                 advance_above=TIP_ADVANCE),
         # legs back first, keeping them spread, arms relaxed (pressed overhead they would lever the body back over)
         KeyFrame(LIE[0], pose((0, -20), (LIE[1], LIE[2], 90, LIE[3], 0, 0), (LIE[4], LIE[5], LIE[6], LIE[7], LIE[8], 0)),
                  stiffness(LIE[9], LIE[10]), "legs back", stop_below=RISING_PITCH),

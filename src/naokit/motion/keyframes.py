@@ -85,6 +85,9 @@ class KeyFrame:
     # end the motion (`gate_failed`) as soon as the signed IMU pitch falls below this [rad] while this
     # key frame plays (e.g. a body lying chest down that rocks back up)
     stop_below: float | None = None
+    # go on with the next key frame as soon as the signed IMU pitch is above this [rad] while this key frame
+    # plays (before its duration is over): the next phase starts the moment the IMU confirms this one worked
+    advance_above: float | None = None
 
 
 _HIP_PITCH = (JOINT_INDEX["LHipPitch"], JOINT_INDEX["RHipPitch"])
@@ -167,6 +170,14 @@ class KeyframePlayer:
             self.gate_failed = True  # ended here, holding the posture commanded now
             self.frames = self.frames[:self.index] + [replace(f, angles=q, stiffness=s)]
             self.done = True
+            return True
+        if f.advance_above is not None and self.t < f.duration - 1e-9 and float(self.robot.imu().angle_y) > f.advance_above:
+            self._from, self._s_from = q, s  # the next key frame starts from the posture commanded now
+            self.index += 1
+            self.t = 0.0
+            if self.index >= len(self.frames):
+                self.done = True
+                self.index = len(self.frames) - 1
             return True
         if self.t >= f.duration - 1e-9:
             if self._gated(f):
