@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from naokit.motion.getup import GetUp, getup_frames
-from naokit.motion.keyframes import KeyFrame, KeyframePlayer, pose, stiffness
+from naokit.motion.keyframes import KeyFrame, KeyframePlayer, imu_tilt, pose, stiffness
 from naokit.sim import Faults, SimRobot
 from naokit.sim.getup import lay_down, run_trial
 from naokit.sim.realism import Realism
@@ -116,3 +116,58 @@ def test_front_getup_after_a_second_back_attempt_plays_the_first_rock_back():
     lo, hi = r._desc.limits()  # the player clips its key postures to the joint ranges
     assert np.allclose(getup.player.frames[k].angles, np.clip(first[k].angles, lo, hi))
     assert not np.allclose(getup.player.frames[k].angles, np.clip(second[k].angles, lo, hi))
+
+
+def test_advance_above_goes_on_the_moment_the_imu_pitch_passes_it():
+    """A key frame with `advance_above` hands over to the next one as soon as the IMU pitch (MuJoCo's
+    accelerometer through the NAO angle filter) is above it: at once for a robot lying on its front, never
+    for one standing upright (which plays the frame's full duration); the next frame then starts from the
+    posture commanded at that moment."""
+    stand = pose((0, 0), (90, 10, -90, -10, 0, 0), (0, 0, -25, 50, -25, 0))
+    s = stiffness(1.0, 1.0)
+    for lying, expect in ((False, 0.6), (True, 0.3)):
+        r = SimRobot(faults=Faults.none(), seed=4, realism=Realism("ideal"))
+        if lying:
+            lay_down(r, "front", np.random.default_rng(4))
+            r.step(100)
+            assert math.degrees(r.imu().angle_y) > 60.0
+        p = KeyframePlayer(r, [KeyFrame(0.3, stand, s, "first", advance_above=math.radians(30.0)),
+                               KeyFrame(0.3, stand, s, "second")])
+        start = p._from.copy()
+        switched = None
+        while p.cycle():
+            if switched is None and p.current == "second":
+                switched = p.elapsed
+                # the second frame interpolates from what was commanded: after one cycle barely off the start
+                # (lying), after the whole frame the key posture (standing)
+                assert np.allclose(p._from, start if lying else p.frames[0].angles, atol=0.02)
+            r.step()
+        assert switched == pytest.approx(0.3 if not lying else r.dt, abs=0.015)
+        assert p.elapsed == pytest.approx(expect if not lying else 0.3 + r.dt, abs=0.015)
+
+
+@pytest.mark.slow
+def test_back_getup_on_a_tuning_seed_tips_without_rolling_over_and_stands_on_both_feet():
+    """Tuning seed 408 (realistic): held in the tip posture for its full second this robot rolled on over
+    its head onto its back (MuJoCo's true torso tilt 150 deg). With the early advance the tip ends before
+    that second is over, the true torso never goes head down, and the robot stands: torso upright by the
+    IMU and both soles loaded (FSRs from MuJoCo's sole contacts)."""
+    seen = {"tip_s": None, "max_tilt": 0.0, "t": 0.0}
+
+    def watch(robot, getup: GetUp):
+        p = getup.player
+        if p is None:
+            return
+        if getup.side == "back" and p.current == "tip forwards":
+            seen["max_tilt"] = max(seen["max_tilt"], math.degrees(robot.torso_tilt()))
+            seen["t"] = p.t
+        elif getup.side == "back" and p.current == "legs back" and seen["tip_s"] is None:
+            seen["tip_s"] = seen["t"]
+        seen["imu"], seen["fsr"] = robot.imu(), robot.fsr()
+
+    t = run_trial("back", 408, Realism("realistic"), on_cycle=watch)
+    assert t.success and t.detected == "back" and t.attempts == 1
+    assert seen["tip_s"] is not None and seen["tip_s"] < 0.95  # went on before the frame's 1.0 s
+    assert seen["max_tilt"] < 110.0  # never head down over the shoulders
+    assert math.degrees(imu_tilt(seen["imu"])) < 15.0
+    assert float(np.sum(seen["fsr"].left)) > 10.0 and float(np.sum(seen["fsr"].right)) > 10.0
