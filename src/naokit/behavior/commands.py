@@ -62,6 +62,13 @@ def register(sub) -> None:
     gb.add_argument("--seconds", type=cc.positive_float("s", 3600), default=6.0, help="walking time per trial [s] (default: 6)")
     gb.add_argument("--speed", type=cc.positive_float("mm/s", 1000), default=300.0, help="walking speed [mm/s] (default: 300)")
     gb.add_argument("--seed", type=cc.seed, default=1, help="random seed (default: 1)")
+    gb.add_argument("--levels", default=None, help="push levels FORCE@SPEED (N@mm/s), comma-separated, every one "
+                    "on the same scenarios (default: 20@<--speed>)")
+    gb.add_argument("--headline", default=None, help="the push level of the top-level figures (default: the first)")
+    gb.add_argument("--free-speeds", type=cc.float_list(1.0, 1000.0, "mm/s"), default=None,
+                    help="speeds of the undisturbed walks [mm/s], comma-separated (default: --speed)")
+    gb.add_argument("--config", default=None, help="behaviour config TOML whose [guard] table sets the stop "
+                    "(default: the built-in defaults)")
     gb.add_argument("--out", type=cc.output_dir, default="out/guard", help="folder for the angle/stop plot (default: out/guard)")
     gb.add_argument("--json", action="store_true", help="print the result as JSON")
     from naokit.sim.realism import add_arguments as add_realism_args
@@ -238,21 +245,35 @@ def _config(args) -> int:
 
 
 def _guard_bench(args) -> int:
-    from naokit.behavior.guard_bench import run_guard_bench
+    from naokit.behavior.guard_bench import parse_levels, run_guard_bench
 
     if args.seconds <= 3.6:
         raise InputError("--seconds must be longer than 3.6 s (the push comes at 3.0-3.5 s)")
+    levels = parse_levels(args.levels or f"20@{args.speed:g}")
+    headline = parse_levels(args.headline)[0] if args.headline else levels[0]
+    if headline not in levels:
+        raise InputError(f"--headline {args.headline} is not one of --levels {args.levels}")
+    free_speeds = [v / 1000.0 for v in (args.free_speeds or [args.speed])]
+    from naokit.behavior.config import load_config
+    from naokit.behavior.instability import InstabilityGuard
+
+    cfg = load_config(args.config).guard
+    InstabilityGuard(cfg)  # a bad [guard] table is an InputError here, before any walk
     from naokit.executor import executor_from_args
 
-    executor = executor_from_args(args, 2 * (args.trials + args.free_trials))
+    executor = executor_from_args(args, 2 * (len(levels) * args.trials + len(free_speeds) * args.free_trials))
     try:
         res = run_guard_bench(trials=args.trials, seconds=args.seconds, seed=args.seed, out_dir=Path(args.out),
                               speed=args.speed / 1000.0, free_trials=args.free_trials, executor=executor,
+                              levels=levels, headline=headline, free_speeds=free_speeds, cfg=cfg,
                               progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
     finally:
         executor.close()
     res.command = (f"naokit behavior guard-bench --trials {args.trials} --free-trials {args.free_trials} "
-                   f"--seconds {args.seconds:g} --speed {args.speed:g} --seed {args.seed} --realism {args.realism}")
+                   f"--seconds {args.seconds:g} --speed {args.speed:g} --seed {args.seed} --realism {args.realism}"
+                   + (f" --levels {args.levels}" if args.levels else "") + (f" --headline {args.headline}" if args.headline else "")
+                   + (f" --free-speeds {','.join(f'{v:g}' for v in args.free_speeds)}" if args.free_speeds else "")
+                   + (f" --config {args.config}" if args.config else ""))
     _emit(dataclasses.asdict(res), args.json, res.text())
     return 0 if res.available else 1
 

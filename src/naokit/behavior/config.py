@@ -57,6 +57,9 @@ class TeamConfig:
     budget_reserve: float = 0.1  # fraction of the budget kept for role-change claims
 
 
+STOP_MODES = ("halt", "stand", "step_in_place", "slow")
+
+
 @dataclass
 class GuardConfig:
     """Instability stop (report 7.1): by default on the capture-point error estimated from the
@@ -74,15 +77,18 @@ class GuardConfig:
     stop_mode: str = "halt"  # "halt" (the engine stops at once, no deceleration ramp: the
     # default, it halved push falls), "stand" (walk request 0: the engine decelerates, closes the
     # feet and stands) or "step_in_place" (the engine keeps stepping on the spot, so its push
-    # recovery can still place the feet; requested as a negligible 1e-6 m/s forward speed)
+    # recovery can still place the feet; requested as a negligible 1e-6 m/s forward speed) or
+    # "slow" (the walked speed drops at once to `slow_speed` and the walk goes on stepping)
+    slow_speed: float = 0.1  # [m/s] stop_mode "slow": walking speed while stopped
     mode: str = "capture"  # "capture" (capture-point error from tilt deviation and tilt rate,
     # acts within ~0.1 s of a push) or "angle" (the report's ring-buffer means of |angle| above)
     com_height: float = 0.26  # [m] pendulum height of the capture-point estimate
     capture_threshold_lat: float = 0.035  # [m] sideways capture-point error that stops the walk
     # (undisturbed realistic walks on seeds 301-312 peak at 0.025, at the start of the walk)
-    capture_threshold_fwd: float = 0.07  # [m] forward/backward (undisturbed realistic walks peak
+    capture_threshold_fwd: float = 0.07  # [m] falling forwards (undisturbed realistic walks peak
     # at 0.030-0.054 with the 0.05 s rate filter: the walk's own pitch rocking under backlash and
     # turf; 0.04, tuned on ideal walks, stopped 13 times in 5 undisturbed realistic walks)
+    capture_threshold_back: float = 0.07  # [m] falling backwards (the same walk peaks)
     tilt_mean_time: float = 2.0  # [s] running mean of the tilt (the walk's own lean drops out)
     rate_filter_time: float = 0.05  # [s] low-pass of the tilt rate (0.02 lets heel-strike spikes
     # of the gyro through: undisturbed peaks 0.039-0.065 instead of 0.030-0.054; a push is seen
@@ -122,8 +128,8 @@ def load_config(path: str | Path | None) -> BehaviorConfig:
                                unknown=lambda k, s=section: f"{path}: [{s}] unknown key {k!r}", nonneg_ints=True)
         for key, val in checked.items():
             setattr(sub, key, val)
-    if cfg.guard.stop_mode not in ("halt", "stand", "step_in_place"):
-        raise InputError(f"{path}: [guard] stop_mode must be \"halt\", \"stand\" or \"step_in_place\"")
+    if cfg.guard.stop_mode not in STOP_MODES:
+        raise InputError(f"{path}: [guard] stop_mode must be one of {', '.join(STOP_MODES)}")
     if cfg.guard.mode not in ("capture", "angle"):
         raise InputError(f"{path}: [guard] mode must be \"capture\" or \"angle\"")
     team_keys = data.get("team", {})

@@ -27,6 +27,7 @@ import numpy as np
 
 from naokit.behavior.config import GuardConfig
 from naokit.behavior.instability import InstabilityGuard
+from naokit.errors import InputError
 
 PUSH_FORCE = 20.0  # [N]
 PUSH_DURATION = 0.1  # [s]
@@ -45,24 +46,58 @@ class DirectionRow:
 
 
 @dataclass
+class LevelRow:
+    """One push level: `trials` pushed walks, each walked without and with the guard."""
+
+    name: str  # "20 N at 300 mm/s"
+    force: float  # [N]
+    speed: float  # [m/s]
+    trials: int = 0
+    falls_without: int = 0
+    falls_with: int = 0
+    stops_with: float = 0.0  # mean guard stops per pushed walk
+    halved: bool = False  # falls_without > 0 and falls_with <= falls_without / 2
+    rows: list[DirectionRow] = field(default_factory=list)
+
+
+@dataclass
+class SpeedRow:
+    speed: float  # requested [m/s]
+    walks: int = 0
+    speed_without: float = 0.0  # achieved, mean [m/s]
+    speed_with: float = 0.0
+    speed_loss: float = 0.0
+    false_stops: int = 0
+    falls_without: int = 0
+    falls_with: int = 0
+
+
+@dataclass
 class GuardBenchResult:
+    """Top-level `falls_without`, `falls_with`, `trials` are the headline push level's
+    (`headline`), `speed_loss` the largest over the undisturbed speeds; `levels` has every push
+    level, `free` every undisturbed speed."""
+
     available: bool
     reason: str = ""
     speed: float = 0.0
     force: float = PUSH_FORCE
     push_duration: float = PUSH_DURATION
+    headline: str = ""  # the push level of the top-level figures
     trials: int = 0
     falls_without: int = 0
     falls_with: int = 0
     free_trials: int = 0
-    speed_without: float = 0.0  # undisturbed [m/s]
+    speed_without: float = 0.0  # undisturbed at `speed` [m/s]
     speed_with: float = 0.0
-    speed_loss: float = 0.0  # 1 - speed_with / speed_without (undisturbed walks)
-    false_stops: int = 0  # guard stops on the undisturbed walks
+    speed_loss: float = 0.0  # max over the undisturbed speeds of 1 - speed_with / speed_without
+    false_stops: int = 0  # guard stops on the undisturbed walks (all speeds)
     free_falls_without: int = 0
     free_falls_with: int = 0
-    rows: list[DirectionRow] = field(default_factory=list)
-    target_met: bool = False
+    rows: list[DirectionRow] = field(default_factory=list)  # the headline level per direction
+    levels: list[LevelRow] = field(default_factory=list)
+    free: list[SpeedRow] = field(default_factory=list)
+    target_met: bool = False  # headline level halved and speed loss <= 10 %
     seeds: str = ""
     plot: str = ""
     guard: dict = field(default_factory=dict)
@@ -72,19 +107,42 @@ class GuardBenchResult:
     def text(self) -> str:
         if not self.available:
             return f"guard benchmark not available: {self.reason}"
-        lines = [f"{self.force:.0f} N / {self.push_duration:.1f} s pushes while walking {self.speed * 1000:.0f} mm/s "
-                 f"(robot seeds {self.seeds})",
-                 "push            trials  falls w/o  falls with  stops/trial"]
+        lines = [f"{self.push_duration:.1f} s pushes (robot seeds {self.seeds}); headline: {self.headline}",
+                 "push level               trials  falls w/o  falls with  stops/trial  halved"]
+        for lv in self.levels:
+            lines.append(f"{lv.name:<24} {lv.trials:6d}  {lv.falls_without:9d}  {lv.falls_with:10d}  "
+                         f"{lv.stops_with:11.1f}  {'yes' if lv.halved else 'no'}")
+        lines.append(f"{self.headline} per direction:")
         for r in self.rows:
-            lines.append(f"{r.direction:<15} {r.trials:6d}  {r.falls_without:9d}  {r.falls_with:10d}  {r.stops_with:11.1f}")
-        lines.append(f"all             {self.trials:6d}  {self.falls_without:9d}  {self.falls_with:10d}")
-        lines.append(f"undisturbed ({self.free_trials} walks): {self.speed_without * 1000:.0f} mm/s without, "
-                     f"{self.speed_with * 1000:.0f} mm/s with the guard: speed loss {self.speed_loss:.1%}, "
-                     f"{self.false_stops} false stops; target {'met' if self.target_met else 'NOT met'} "
-                     f"(falls halved, speed loss <= 10 %)")
+            lines.append(f"  {r.direction:<15} {r.trials:6d}  {r.falls_without:9d}  {r.falls_with:10d}  {r.stops_with:11.1f}")
+        for f in self.free:
+            lines.append(f"undisturbed at {f.speed * 1000:.0f} mm/s ({f.walks} walks): {f.speed_without * 1000:.0f} mm/s "
+                         f"without, {f.speed_with * 1000:.0f} with the guard: speed loss {f.speed_loss:.1%}, "
+                         f"{f.false_stops} false stops")
+        lines.append(f"target {'met' if self.target_met else 'NOT met'} (headline falls halved, speed loss <= 10 %)")
         if self.plot:
             lines.append(f"plot: {self.plot}")
         return "\n".join(lines)
+
+
+def level_name(force: float, speed: float) -> str:
+    return f"{force:g} N at {speed * 1000:.0f} mm/s"
+
+
+def parse_levels(text: str) -> list[tuple[float, float]]:
+    """`"20@300,25@300"` -> [(20.0, 0.3), (25.0, 0.3)]: push force [N] @ walking speed [mm/s]."""
+    out = []
+    for part in [p.strip() for p in text.split(",") if p.strip()] or [""]:
+        try:
+            f, v = (float(x) for x in part.split("@"))
+        except ValueError:
+            raise InputError(f"push level {part!r}: expected FORCE@SPEED (N@mm/s), e.g. 20@300") from None
+        if not (math.isfinite(f) and math.isfinite(v) and 0 < f <= 200 and 0 < v <= 1000):
+            raise InputError(f"push level {part!r}: force must be in (0, 200] N, speed in (0, 1000] mm/s")
+        out.append((f, v / 1000.0))
+    if len(set(out)) != len(out):
+        raise InputError(f"push levels {text!r}: a level is given twice")
+    return out
 
 
 def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, seed: int, seconds: float,
@@ -113,10 +171,13 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
         imu = robot.imu()
         s = guard.update(imu.angle_x, imu.angle_y, t, float(imu.gyro[0]), float(imu.gyro[1]))
         want = not (use_guard and s.stopped)
-        if use_guard and guard.new_stop and cfg.stop_mode == "halt":
-            eng.halt()
+        if use_guard and guard.new_stop:
+            if cfg.stop_mode == "halt":
+                eng.halt()
+            elif cfg.stop_mode == "slow":  # the walked speed drops at once (Gait.reduce_speed)
+                eng.gait.reduce_speed(max(0.0, eng.gait.speed.vx - min(speed, cfg.slow_speed)))
         if want != walking:
-            stop_speed = STEP_IN_PLACE_SPEED if cfg.stop_mode == "step_in_place" else 0.0
+            stop_speed = {"step_in_place": STEP_IN_PLACE_SPEED, "slow": min(speed, cfg.slow_speed)}.get(cfg.stop_mode, 0.0)
             if want or cfg.stop_mode != "halt":
                 eng.set_speed(speed if want else stop_speed, 0.0, 0.0)
             walking = want
@@ -134,69 +195,113 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
 
 def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_dir: Path | None = None,
                     speed: float = 0.3, cfg: GuardConfig | None = None, free_trials: int = 5,
-                    force: float = PUSH_FORCE, progress=None, executor=None) -> GuardBenchResult:
-    """`executor` (naokit.executor, default serial) runs the independent walks; the results do
-    not depend on it (each walk is seeded)."""
+                    force: float = PUSH_FORCE, progress=None, executor=None,
+                    levels: list[tuple[float, float]] | None = None, headline: tuple[float, float] | None = None,
+                    free_speeds: list[float] | None = None) -> GuardBenchResult:
+    """`levels` [(force N, speed m/s)] (default [(force, speed)]): every level walks the same
+    scenarios (robot seeds, push times and directions), each without and with the guard;
+    `headline` (default the first level) gives the top-level figures. `free_speeds` (default
+    [speed]) are the undisturbed walks' speeds. `executor` (naokit.executor, default serial) runs
+    the independent walks; the results do not depend on it (each walk is seeded)."""
     from naokit.executor import Job
     from naokit.walk.bench import _sweep
 
     cfg = cfg or GuardConfig()
-    res = GuardBenchResult(True, speed=speed, force=force, trials=trials, free_trials=free_trials, guard=dict(vars(cfg)),
+    levels = list(levels or [(force, speed)])
+    headline = headline or levels[0]
+    if headline not in levels:
+        raise InputError(f"headline level {level_name(*headline)} is not one of the push levels")
+    free_speeds = list(free_speeds or [speed])
+    res = GuardBenchResult(True, speed=free_speeds[0], force=headline[0], trials=trials, free_trials=free_trials,
+                           guard=dict(vars(cfg)), headline=level_name(*headline),
                            seeds=f"{seed * 1000}..{seed * 1000 + trials - 1} pushed, "
                                  f"{seed * 1000 + 500}..{seed * 1000 + 500 + free_trials - 1} undisturbed")
     rng = np.random.default_rng(seed)
-    rows = {name: DirectionRow(name, 0, 0, 0, 0.0) for name, _ in DIRECTIONS}
     plan = []
     for k in range(trials):
         name, d = DIRECTIONS[k % len(DIRECTIONS)]
         plan.append((name, d, 3.0 + float(rng.uniform(0.0, 0.5)), seed * 1000 + k))
-    jobs = [Job(f"push/{k}/{g}", _walk_once, (force, d, t_push, g, sd, seconds, speed, cfg), seed=sd)
-            for k, (_n, d, t_push, sd) in enumerate(plan) for g in (False, True)]
+    jobs = [Job(f"push/{f:g}@{v * 1000:.0f}/{k}/{g}", _walk_once, (f, d, t_push, g, sd, seconds, v, cfg), seed=sd)
+            for f, v in levels for k, (_n, d, t_push, sd) in enumerate(plan) for g in (False, True)]
     free = [seed * 1000 + 500 + k for k in range(free_trials)]
-    jobs += [Job(f"free/{k}/{g}", _walk_once, (0.0, 0.0, math.inf, g, sd, seconds, speed, cfg), seed=sd)
-             for k, sd in enumerate(free) for g in (False, True)]
-    out = _sweep(jobs, executor, "guard-bench walk")
-    for k, (name, _d, _t, _sd) in enumerate(plan):
-        (f0, _, _, _), (f1, _, st, _) = out[2 * k], out[2 * k + 1]
-        r = rows[name]
-        r.trials += 1
-        r.falls_without += f0
-        r.falls_with += f1
-        r.stops_with += st
-        res.falls_without += f0
-        res.falls_with += f1
-        if progress:
-            progress(f"trial {k + 1}/{trials} {name}: fell without {f0}, with {f1} ({st} stops)")
-    for r in rows.values():
-        r.stops_with = r.stops_with / r.trials if r.trials else 0.0
-    res.rows = [r for r in rows.values() if r.trials]
-    v0, v1 = [], []
-    for k in range(free_trials):
-        (f0, s0, _, _), (f1, s1, st, _) = out[2 * trials + 2 * k], out[2 * trials + 2 * k + 1]
-        res.free_falls_without += f0
-        res.free_falls_with += f1
-        res.false_stops += st
-        v0.append(s0)
-        v1.append(s1)
-        if progress:
-            progress(f"undisturbed {k + 1}/{free_trials}: {s0 * 1000:.0f} vs {s1 * 1000:.0f} mm/s ({st} stops)")
-    if v0:
-        res.speed_without, res.speed_with = float(np.mean(v0)), float(np.mean(v1))
-        res.speed_loss = 1.0 - res.speed_with / max(res.speed_without, 1e-9)
-    res.target_met = (res.falls_without > 0 and res.falls_with <= 0.5 * res.falls_without and res.speed_loss <= 0.10)
-    res.tables = [
-        {"name": "pushes", "title": f"{force:.0f} N / {PUSH_DURATION:.1f} s pushes at {speed * 1000:.0f} mm/s: falls without and with the instability stop",
+    jobs += [Job(f"free/{v * 1000:.0f}/{k}/{g}", _walk_once, (0.0, 0.0, math.inf, g, sd, seconds, v, cfg), seed=sd)
+             for v in free_speeds for k, sd in enumerate(free) for g in (False, True)]
+    out = iter(_sweep(jobs, executor, "guard-bench walk"))
+    for f, v in levels:
+        lv = LevelRow(level_name(f, v), f, v, trials)
+        rows = {name: DirectionRow(name, 0, 0, 0, 0.0) for name, _ in DIRECTIONS}
+        for k, (name, _d, _t, _sd) in enumerate(plan):
+            (f0, _, _, _), (f1, _, st, _) = next(out), next(out)
+            r = rows[name]
+            r.trials += 1
+            r.falls_without += f0
+            r.falls_with += f1
+            r.stops_with += st
+            lv.falls_without += f0
+            lv.falls_with += f1
+            lv.stops_with += st
+            if progress:
+                progress(f"{lv.name} trial {k + 1}/{trials} {name}: fell without {f0}, with {f1} ({st} stops)")
+        for r in rows.values():
+            r.stops_with = r.stops_with / r.trials if r.trials else 0.0
+        lv.stops_with = lv.stops_with / trials if trials else 0.0
+        lv.rows = [r for r in rows.values() if r.trials]
+        lv.halved = lv.falls_without > 0 and lv.falls_with <= 0.5 * lv.falls_without
+        res.levels.append(lv)
+        if (f, v) == headline:
+            res.falls_without, res.falls_with, res.rows = lv.falls_without, lv.falls_with, lv.rows
+    for v in free_speeds:
+        sr = SpeedRow(v, free_trials)
+        v0, v1 = [], []
+        for k in range(free_trials):
+            (f0, s0, _, _), (f1, s1, st, _) = next(out), next(out)
+            sr.falls_without += f0
+            sr.falls_with += f1
+            sr.false_stops += st
+            v0.append(s0)
+            v1.append(s1)
+            if progress:
+                progress(f"undisturbed {v * 1000:.0f} mm/s {k + 1}/{free_trials}: {s0 * 1000:.0f} vs {s1 * 1000:.0f} mm/s "
+                         f"({st} stops)")
+        if v0:
+            sr.speed_without, sr.speed_with = float(np.mean(v0)), float(np.mean(v1))
+            sr.speed_loss = 1.0 - sr.speed_with / max(sr.speed_without, 1e-9)
+        res.free.append(sr)
+        res.false_stops += sr.false_stops
+        res.free_falls_without += sr.falls_without
+        res.free_falls_with += sr.falls_with
+    if res.free:
+        res.speed_without, res.speed_with = res.free[0].speed_without, res.free[0].speed_with
+        res.speed_loss = max(f.speed_loss for f in res.free)
+    head = next(lv for lv in res.levels if (lv.force, lv.speed) == headline)
+    res.target_met = head.halved and res.speed_loss <= 0.10
+    res.tables = _tables(res)
+    if out_dir is not None:
+        res.plot = str(plot_guard_trace(out_dir / "guard_trace.png", headline[0], seed, seconds, headline[1], cfg))
+    return res
+
+
+def _tables(res: GuardBenchResult) -> list[dict]:
+    def pct(a: int, b: int):
+        return round(100.0 * a / b) if b else None
+
+    return [
+        {"name": "levels", "title": f"{res.push_duration:.1f} s pushes, the same scenarios without and with the instability "
+                                    f"stop (headline: {res.headline})",
+         "columns": ["push", "trials", "falls without", "falls with", "falls with / without [%]", "stops per trial", "halved"],
+         "rows": [[lv.name, lv.trials, lv.falls_without, lv.falls_with, pct(lv.falls_with, lv.falls_without),
+                   round(lv.stops_with, 2), "yes" if lv.halved else "no"] for lv in res.levels]},
+        {"name": "pushes", "title": f"{res.headline} (headline level) per push direction: falls without and with the "
+                                    "instability stop",
          "columns": ["push", "trials", "falls without", "falls with", "stops per trial"],
          "rows": [[r.direction, r.trials, r.falls_without, r.falls_with, round(r.stops_with, 2)] for r in res.rows]
-         + [["all", trials, res.falls_without, res.falls_with, None]]},
+         + [["all", res.trials, res.falls_without, res.falls_with, None]]},
         {"name": "speed", "title": "Undisturbed walks: speed with and without the instability stop",
-         "columns": ["walks", "speed without [mm/s]", "speed with [mm/s]", "speed loss [%]", "false stops"],
-         "rows": [[free_trials, round(res.speed_without * 1000), round(res.speed_with * 1000),
-                   round(100 * res.speed_loss, 1), res.false_stops]]},
+         "columns": ["speed [mm/s]", "walks", "speed without [mm/s]", "speed with [mm/s]", "speed loss [%]", "false stops",
+                     "falls without", "falls with"],
+         "rows": [[round(f.speed * 1000), f.walks, round(f.speed_without * 1000), round(f.speed_with * 1000),
+                   round(100 * f.speed_loss, 1), f.false_stops, f.falls_without, f.falls_with] for f in res.free]},
     ]
-    if out_dir is not None:
-        res.plot = str(plot_guard_trace(out_dir / "guard_trace.png", force, seed, seconds, speed, cfg))
-    return res
 
 
 def plot_guard_trace(path: Path, force: float, seed: int, seconds: float, speed: float, cfg: GuardConfig) -> Path:

@@ -31,7 +31,7 @@ import math
 from collections import deque
 from dataclasses import dataclass
 
-from naokit.behavior.config import GuardConfig
+from naokit.behavior.config import STOP_MODES, GuardConfig
 from naokit.behavior.world import MotionRequest
 from naokit.errors import InputError
 
@@ -55,9 +55,15 @@ class InstabilityGuard:
             raise InputError("guard.buffer_length must be at least 1")
         if self.cfg.mode not in ("capture", "angle"):
             raise InputError(f"guard.mode must be 'capture' or 'angle', got {self.cfg.mode!r}")
-        if self.cfg.mode == "capture" and not (self.cfg.com_height > 0 and self.cfg.capture_threshold_lat > 0
-                                               and self.cfg.capture_threshold_fwd > 0):
+        c = self.cfg
+        if c.stop_mode not in STOP_MODES:
+            raise InputError(f"guard.stop_mode must be one of {', '.join(STOP_MODES)}, got {c.stop_mode!r}")
+        if c.mode == "capture" and not all(
+                math.isfinite(v) and v > 0 for v in (c.com_height, c.capture_threshold_lat, c.capture_threshold_fwd,
+                                                     c.capture_threshold_back)):
             raise InputError("guard: com_height and the capture thresholds must be positive")
+        if c.stop_mode == "slow" and not (math.isfinite(c.slow_speed) and c.slow_speed >= 0):
+            raise InputError("guard.slow_speed must be a non-negative speed [m/s]")
         self.buf_x: deque[float] = deque(maxlen=self.cfg.buffer_length)
         self.buf_y: deque[float] = deque(maxlen=self.cfg.buffer_length)
         self.stopped = False
@@ -131,9 +137,10 @@ class InstabilityGuard:
         e_lat = h * ((angle_x - self._mean[0]) + self._rate[0] / omega)
         e_fwd = h * ((angle_y - self._mean[1]) + self._rate[1] / omega)
         self.capture_error = (e_fwd, e_lat)
-        over = abs(e_lat) > c.capture_threshold_lat or abs(e_fwd) > c.capture_threshold_fwd
+        thr_pitch = c.capture_threshold_fwd if e_fwd >= 0 else c.capture_threshold_back
+        over = abs(e_lat) > c.capture_threshold_lat or abs(e_fwd) > thr_pitch
         calm = (abs(e_lat) < c.release_factor * c.capture_threshold_lat
-                and abs(e_fwd) < c.release_factor * c.capture_threshold_fwd)
+                and abs(e_fwd) < c.release_factor * thr_pitch)
         if over:
             if not self.stopped:
                 self.stops += 1
@@ -155,5 +162,11 @@ class InstabilityGuard:
         ("halt" and "stand" both become a stand request here; the motion layer that owns a
         walking engine calls `WalkingEngine.halt()` on `new_stop` for the immediate stop)."""
         if self.stopped and request.kind in ("walk", "walk_to"):
-            return MotionRequest("step_in_place" if self.cfg.stop_mode == "step_in_place" else "stand")
+            if self.cfg.stop_mode == "slow" and request.kind == "walk":
+                vx, vy, vt = request.speed
+                k = min(1.0, self.cfg.slow_speed / max(math.hypot(vx, vy), 1e-9))
+                return MotionRequest("walk", speed=(vx * k, vy * k, vt * k))
+            if self.cfg.stop_mode in ("slow", "step_in_place"):
+                return MotionRequest("step_in_place")
+            return MotionRequest("stand")
         return request
