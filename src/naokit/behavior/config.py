@@ -80,6 +80,10 @@ class GuardConfig:
     # recovery can still place the feet; requested as a negligible 1e-6 m/s forward speed) or
     # "slow" (the walked speed drops at once to `slow_speed` and the walk goes on stepping)
     slow_speed: float = 0.1  # [m/s] stop_mode "slow": walking speed while stopped
+    halt_pauses_impulse: bool = True  # stop_mode "halt": the walking engine's impulse push recovery
+    # is paused until the walk resumes (the halt's own deceleration looks like a frontal push to it,
+    # and its backward capture steps tipped the stopping robot backwards: of the 20 N tuning pushes
+    # from the side or behind, 3 of 30 fell with the halt alone, 0 with the pause; False = the previous halt)
     mode: str = "capture"  # "capture" (capture-point error from tilt deviation and tilt rate,
     # acts within ~0.1 s of a push) or "angle" (the report's ring-buffer means of |angle| above)
     com_height: float = 0.26  # [m] pendulum height of the capture-point estimate
@@ -88,7 +92,10 @@ class GuardConfig:
     capture_threshold_fwd: float = 0.07  # [m] falling forwards (undisturbed realistic walks peak
     # at 0.030-0.054 with the 0.05 s rate filter: the walk's own pitch rocking under backlash and
     # turf; 0.04, tuned on ideal walks, stopped 13 times in 5 undisturbed realistic walks)
-    capture_threshold_back: float = 0.07  # [m] falling backwards (the same walk peaks)
+    capture_threshold_back: float = 1.0  # [m] falling backwards; 1.0 = never: a frontal push is the
+    # walking engine's impulse recovery's (it slows the walk by the push's velocity change). At 0.07
+    # the stop's halt (with the pause below) took over from it: 3 of 10 frontal 20 N pushes fell on the
+    # tuning seeds 2000-2039, 0 at 1.0
     tilt_mean_time: float = 2.0  # [s] running mean of the tilt (the walk's own lean drops out)
     rate_filter_time: float = 0.05  # [s] low-pass of the tilt rate (0.02 lets heel-strike spikes
     # of the gyro through: undisturbed peaks 0.039-0.065 instead of 0.030-0.054; a push is seen

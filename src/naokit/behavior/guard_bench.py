@@ -11,10 +11,14 @@ control cycle. Speed loss is measured on `free_trials` undisturbed walks (no pus
 without the guard: 1 - mean speed with / mean speed without (true torso advance / time).
 Targets: falls with the guard at most half of those without, speed loss <= 10 %.
 
-Robot seeds: `seed * 1000 + k` for the pushed trials, `seed * 1000 + 500 + k` for the
-undisturbed ones; the guard's thresholds were chosen on realistic walks with robot seeds
-301-312, so the default `seed = 1` is held out. A fall ends that walk (counted). The simulated
-robot follows the command's realism (`naokit behavior guard-bench --realism`, default realistic).
+Push levels (`levels`, force @ walking speed) walk the same scenarios (robot seeds, push times
+and directions); each level is reported apart, the `headline` level gives the top-level figures.
+Robot seeds: `seed * 1000 + k` for the pushed trials (push times from rng(seed)),
+`seed * 1000 + 500 + k` for the undisturbed ones. Tuning seeds of the current defaults: `seed = 2`
+(2000-2039 pushed at 20 and 25 N / 300 mm/s, 2500-2509 undisturbed at 350 mm/s) and, for the
+thresholds, realistic walks with robot seeds 301-312; `seed = 1` (the default) and others are
+held out. A fall ends that walk (counted). The simulated robot follows the command's realism
+(`naokit behavior guard-bench --realism`, default realistic).
 """
 
 from __future__ import annotations
@@ -152,6 +156,7 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
 
     robot = make_robot(None, (-4.0, 2.0, 0.0), seed=seed)
     eng = WalkingEngine(robot)
+    impulse_on = eng.params.balance.impulseRecovery
     eng.start()
     guard = InstabilityGuard(cfg)
     t0 = robot.time()
@@ -174,12 +179,16 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
         if use_guard and guard.new_stop:
             if cfg.stop_mode == "halt":
                 eng.halt()
+                if cfg.halt_pauses_impulse:  # the halt's own deceleration is not a frontal push
+                    eng.params.balance.impulseRecovery = False
             elif cfg.stop_mode == "slow":  # the walked speed drops at once (Gait.reduce_speed)
                 eng.gait.reduce_speed(max(0.0, eng.gait.speed.vx - min(speed, cfg.slow_speed)))
         if want != walking:
             stop_speed = {"step_in_place": STEP_IN_PLACE_SPEED, "slow": min(speed, cfg.slow_speed)}.get(cfg.stop_mode, 0.0)
             if want or cfg.stop_mode != "halt":
                 eng.set_speed(speed if want else stop_speed, 0.0, 0.0)
+            if want:
+                eng.params.balance.impulseRecovery = impulse_on
             walking = want
         info = eng.cycle()
         robot.step()

@@ -8,9 +8,13 @@ Two detectors (`GuardConfig.mode`):
   lean and the IMU's bias drop out), r = the tilt rate (the gyro when the caller has it, else
   the filtered difference of the angles). A push shows in the rate long before it shows in the
   angle: the stop comes 0.05-0.1 s after a 20 N push instead of when the robot already leans
-  far. The walk stops when |e| exceeds `capture_threshold_lat` (roll) or
-  `capture_threshold_fwd` (pitch) and resumes when both are below `release_factor` x their
-  threshold for `hold_s`.
+  far. The walk stops when |e| exceeds `capture_threshold_lat` (roll), `capture_threshold_fwd`
+  (pitch, falling forwards) or `capture_threshold_back` (falling backwards; by default never: a
+  frontal push is the walking engine's impulse recovery's) and resumes when all are below
+  `release_factor` x their threshold for `hold_s`. This is the LIPM capture point
+  xi = x + v / omega of a body rotating about its ankle (x = h tilt, v = h rate): it stops a
+  robot whose body moves out fast while it still leans little, and not one that leans far
+  while coming to rest over its feet (tests/behavior/test_instability_lipm.py).
 - ``angle`` (the report's): ring buffers of the last `buffer_length` angleX and angleY
   values; a buffer mean above its threshold stops the walk until both means are below
   `release_factor x threshold` again. By default the mean is taken over |angle| (the report:
@@ -18,9 +22,13 @@ Two detectors (`GuardConfig.mode`):
   `use_abs = false` uses |signed mean|.
 
 What "stop" means is `stop_mode`: ``halt`` (default; the walking engine drops its speed to zero
-at once, `WalkingEngine.halt()`: measured, this is what makes the stop halve push falls - a
-decelerating stop keeps stepping forward into the push), ``stand`` (a zero walk request) or
-``step_in_place``. `filter` turns the behaviour's walk request into the stop request while the
+at once, `WalkingEngine.halt()`: the step in progress is finished and the feet are brought
+together; a decelerating stop keeps stepping forward into the push), with the engine's impulse
+push recovery paused until the walk resumes (`halt_pauses_impulse`, default on: the halt's own
+deceleration looks like a frontal push to it, and its backward capture steps tipped the stopping
+robot over backwards), ``stand`` (a zero walk request, decelerating at the engine's
+`limits.maxAccX`), ``step_in_place`` or ``slow`` (the walked speed drops at once to
+`slow_speed`, the walk goes on). `filter` turns the behaviour's walk request into the stop request while the
 guard is active; it never changes the behaviour's state, and the behaviour resumes afterwards.
 Thresholds come from `GuardConfig` (behaviour config file), per robot model or simulator.
 """

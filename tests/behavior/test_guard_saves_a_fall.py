@@ -1,0 +1,52 @@
+"""The instability stop on the MuJoCo NAO: a push the walking engine alone falls from is
+survived with the stop (default guard config), on a tuning seed of the guard benchmark.
+
+Truth is the physics: the same robot seed, push (20 N / 0.1 s from behind while walking
+300 mm/s, the push time of the benchmark's tuning plan `--seed 2`, trial 38) walked twice,
+without and with the stop; a fall is the simulator's torso tilt. Tuning seeds 2000-2039 are
+not the benchmark's held-out seeds (1000-1039, 3000-3039). Also pins the interplay with the
+engine's impulse push recovery: with the halt alone (the impulse recovery reading the halt's
+own deceleration as a frontal push) the same walk falls backwards.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from naokit.behavior.config import GuardConfig
+from naokit.behavior.guard_bench import DIRECTIONS, _walk_once
+from naokit.sim.realism import parse, use
+
+pytestmark = pytest.mark.slow
+
+
+
+def _push_time(seed: int, k: int) -> float:
+    rng = np.random.default_rng(seed)
+    return [3.0 + float(rng.uniform(0.0, 0.5)) for _ in range(k + 1)][k]
+
+
+def _walk(trial: int, use_guard: bool, cfg: GuardConfig):
+    name, direction = DIRECTIONS[trial % 4]
+    assert name == "from behind"
+    with use(parse("realistic")):
+        return _walk_once(20.0, direction, _push_time(2, trial), use_guard, 2000 + trial, 6.0, 0.3, cfg)
+
+
+def test_a_push_the_engine_alone_falls_from_is_survived_with_the_stop():
+    # trial 38: robot seed 2038, pushed from behind; the engine alone falls forwards about 1 s later
+    fell_without, *_ = _walk(38, False, GuardConfig())
+    fell_with, _, stops, _ = _walk(38, True, GuardConfig())
+    assert fell_without
+    assert not fell_with and stops >= 1
+
+
+def test_halt_with_the_impulse_recovery_on_falls_where_the_paused_one_stands():
+    # trial 14 (seed 2014, from behind): the halt's deceleration fires the engine's impulse
+    # recovery, which adds backward steps under a body that is already stopping
+    fell_paused, *_ = _walk(14, True, GuardConfig())
+    fell_both, *_ = _walk(14, True, dataclasses.replace(GuardConfig(), halt_pauses_impulse=False))
+    assert not fell_paused and fell_both
