@@ -150,8 +150,10 @@ def _push(r: Results) -> str:
 def _guard(r: Results) -> str:
     falls = (r.cell("behavior_guard", "pushes", "all", "falls without"), r.cell("behavior_guard", "pushes", "all", "falls with"))
     sp = r.table("behavior_guard", "speed")
-    loss = sp["rows"][0][sp["columns"].index("speed loss [%]")]
-    return f"falls {falls[0]} -> {falls[1]} of {r.cell('behavior_guard', 'pushes', 'all', 'trials')} pushed walks, speed loss {loss} %"
+    loss = max(row[sp["columns"].index("speed loss [%]")] for row in sp["rows"])  # the worst undisturbed speed
+    level = r.result("behavior_guard").get("headline")
+    return ((f"{level}: " if level else "") + f"falls {falls[0]} -> {falls[1]} of "
+            f"{r.cell('behavior_guard', 'pushes', 'all', 'trials')} pushed walks, speed loss {loss} %")
 
 
 def _getup(r: Results) -> str:
