@@ -34,7 +34,8 @@ def _walk(cfg: GuardConfig, push: bool):
 def test_default_guard_quiet_on_an_undisturbed_realistic_walk_where_the_ideal_tuning_fired():
     fell, _, stops, _ = _walk(GuardConfig(), push=False)
     assert not fell and stops == 0
-    old = dataclasses.replace(GuardConfig(), capture_threshold_fwd=0.04, capture_threshold_lat=0.03, rate_filter_time=0.02)
+    old = dataclasses.replace(GuardConfig(), capture_threshold_fwd=0.04, capture_threshold_back=0.04,  # both pitch ways
+                              capture_threshold_lat=0.03, rate_filter_time=0.02)
     _, _, old_stops, _ = _walk(old, push=False)
     assert old_stops >= 1
 
