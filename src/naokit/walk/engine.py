@@ -14,24 +14,21 @@ or a real-robot adapter) in its fixed control cycle `robot.dt`:
    `balance.swingTiltCompensation`: the swing foot is placed from the *measured* torso
    (the plan's torso rotated about the stance sole by the tilt deviation, clipped to
    `maxTiltCompensation`), so a tipped robot still puts its foot on the floor where the
-   plan wants it instead of holding it in the air (this is what made 20-25 N pushes
-   survivable; see `naokit walk bench push`); (c) optional, off by default
-   (`balance.earlyTouchdownAccel`): step timing on a frontal push - a backward torso
-   acceleration (accelerometer against its running mean) beyond the threshold early in a swing
-   puts the swing foot down where it is (`Gait.touch_down_now`), then a few backward steps;
+   plan wants it instead of holding it in the air (20-25 N pushes); (c) optional (`balance.earlyTouchdownAccel`,
+   off): a backward torso acceleration early in a swing puts the swing foot down at once;
    (d) `balance.impulseRecovery` (default on, `naokit.walk.push_recovery`): a push against the
-   walking direction, measured by the accelerometer as a velocity change, enters the planned
-   CoM state and the walked speed; the swing foot is put down early, the next steps go to the
-   capture point of the measured CoM (behind the stance foot if need be) and the next lift-off
-   waits while the capture point is behind the new stance sole;
-4. the gait (`naokit.walk.gait`) gives the CoM, torso yaw and both sole poses in the plan
+   walking direction (accelerometer, as a velocity change) enters the planned CoM state and
+   the walked speed, the swing foot goes down early and the next steps go to the capture point;
+4. stride feedback (`gait.strideFeedback`, default on, `naokit.walk.stride_feedback`): at
+   each step the forward stride gain follows the odometry's progress against the commanded one;
+5. the gait (`naokit.walk.gait`) gives the CoM, torso yaw and both sole poses in the plan
    frame; the torso is placed so the whole-body CoM (constant offset in the torso frame,
    from the nominal stance) is at the planned CoM at height `gait.comHeight`;
-5. analytic leg IK (`naokit.robot.ik.leg_ik`), the right leg with the left leg's
+6. analytic leg IK (`naokit.robot.ik.leg_ik`), the right leg with the left leg's
    HipYawPitch (one motor drives both);
-6. gyro feedback (`balance.gyroFeedback`, default on): a low-pass-filtered torso rate is
+7. gyro feedback (`balance.gyroFeedback`, default on): a low-pass-filtered torso rate is
    added to the pitch and roll of the ankles on the floor (damps the pendulum rocking);
-7. `robot.command(targets, stiffness)` with `legJointHardness` on the leg joints.
+8. `robot.command(targets, stiffness)` with `legJointHardness` on the leg joints.
 
 The engine does not step the robot; `run()` does (cycle, then `robot.step()`).
 Joint calibration is the robot's business: wrap the robot in `CalibratedRobot`.
@@ -57,6 +54,7 @@ from naokit.walk.lateral_recovery import LateralRecovery
 from naokit.walk.odometry import Odometry, _rot_xy
 from naokit.walk.params import WalkParams
 from naokit.walk.push_recovery import ImpulseDetector, capture_step, omega
+from naokit.walk.stride_feedback import StrideFeedback
 
 FALL_TILT = math.radians(50.0)  # torso roll or pitch beyond this = fallen
 TILT_MEAN_TIME = 2.0  # [s] running mean of the torso tilt (step adjustment)
@@ -118,6 +116,7 @@ class WalkingEngine:
         self.impulse = ImpulseDetector(b.impulseAccel, b.impulseAccelEnd, min_dv=b.impulseMinDv)
         self._impulse_step = -10  # steps_taken at the last impulse recovery
         self.lateral = LateralRecovery()  # sideways push recovery (naokit.walk.lateral_recovery)
+        self.stride = StrideFeedback.from_params(self.params)  # naokit.walk.stride_feedback
         self._lag_mean: float | None = None  # running mean of measured - planned CoM along the heading [m]
         self._com_meas = np.zeros(2)  # CoM from the measured joints and IMU, plan frame [m]
         self._vel_meas = np.zeros(2)  # its velocity over the stance foot (low-passed) [m/s]
@@ -202,11 +201,11 @@ class WalkingEngine:
         self.gait = Gait(p, self.dt, feet, com)
         self.odometry = self.odometry.restarted()  # keeps the standstill gyro readings
         self.lateral = LateralRecovery()
+        self.stride = StrideFeedback.from_params(self.params)
         self._gyro[:] = 0.0
         self._tilt_mean = None
         self._acc_mean = None
         self._acc_dev = np.zeros(2)
-
 
     def _measured_com_standing(self) -> np.ndarray:
         """CoM (2,) in the plan frame from the measured joints, assuming the feet are where
@@ -286,6 +285,8 @@ class WalkingEngine:
             self._step_adjustment(frame, q_meas, imu)
         if p.balance.lateralRecovery:
             self.lateral.cycle(self, frame, imu)
+        if p.gait.strideFeedback:
+            self.stride.cycle(self)
 
         torso = self._torso_matrix(frame.com, frame.torso_yaw)
         torso_for = None

@@ -155,11 +155,13 @@ class SpeedState:
 
 
 def next_step_from_speed(swing: str, feet: dict[str, Pose2D], speed: SpeedState,
-                         params: WalkParams) -> Footstep:
+                         params: WalkParams, stride: float = 1.0) -> Footstep:
     """The footstep for `swing` that moves the body at `speed` for one step.
 
     The body pose of the step is the midpoint of the current feet advanced by one step of
     motion (lead-foot rule for vy and vtheta); the result is scaled back until feasible.
+    A forward step is `stride` x `gait.strideScaleX` as long as the speed asks for
+    (`stride`: the engine's stride feedback, `naokit.walk.stride_feedback`).
     """
     t = params.report.stepDuration
     half = params.report.footYDistance / 2.0
@@ -168,7 +170,7 @@ def next_step_from_speed(swing: str, feet: dict[str, Pose2D], speed: SpeedState,
     # the body frame is the stance foot moved half the foot distance inwards
     body = stance.compose(Pose2D(0.0, sign * half, 0.0))
     for scale in (1.0, 0.8, 0.6, 0.4, 0.2, 0.0):
-        dx = speed.vx * t * scale * (params.gait.strideScaleX if speed.vx > 0 else 1.0)
+        dx = speed.vx * t * scale * (params.gait.strideScaleX * stride if speed.vx > 0 else 1.0)
         dy = 2.0 * speed.vy * t * scale if speed.vy * sign > 0 else 0.0
         dth = 2.0 * speed.vtheta * t * scale if speed.vtheta * sign > 0 else 0.0
         # half of the motion happened during the previous step, half during this one

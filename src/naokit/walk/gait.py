@@ -158,6 +158,7 @@ class Gait:
         hp = params.report.heightPolygon
         self._height = PchipInterpolator([0.0, 1 / 6, 2 / 6, 3 / 6, 4 / 6, 5 / 6, 1.0], [0.0, *hp, 0.0])
         self.steps_taken = 0
+        self.stride_gain = 1.0  # forward steps x this (the engine's stride feedback)
         self._hold = 0  # steps still to be closing steps (after an early touch-down)
         self._back_speed = 0.0  # ... or backward steps at this speed [m/s]
 
@@ -283,7 +284,7 @@ class Gait:
             elif not self.request.is_zero() or not speed.is_zero():
                 if out or self._no_accel_step < self.steps_taken:  # a recovery holds the next step's speed
                     speed = speed.toward(self.request, tstep, p)
-                fs = next_step_from_speed(swing, feet, speed, p)
+                fs = next_step_from_speed(swing, feet, speed, p, self.stride_gain)
             elif not self._feet_together(feet) and stop_budget > 0:
                 fs = closing_step(swing, feet, p)
                 stop_budget -= 1

@@ -69,6 +69,11 @@ class GaitParams:
     queuedStrideOffsetX: float = 0.0034  # (d - offset) / gain (linear to 0 below 2 x offset); measured: 3 and
     # 6 cm queued steps walk 0.965 d + 3.4 mm with strideScaleX alone (realistic robot seeds 21-24)
     swingStart: float = 0.0  # fraction of single support when the swing foot starts moving forward
+    # stride feedback (naokit.walk.stride_feedback): the forward stride gain follows the measured
+    # (leg odometry) against the commanded progress over `strideFeedbackSteps` steady steps
+    strideFeedback: bool = True
+    strideFeedbackSteps: int = 6  # steps per measurement window
+    strideFeedbackGain: float = 0.5  # fraction of the measured ratio (log space) applied per window
     swingEnd: float = 1.0  # fraction of single support when it has arrived (servo lag overshoots otherwise)
     previewHorizon: float = 1.6  # [s]
     previewQe: float = 1.0  # weight of the ZMP error
@@ -202,6 +207,8 @@ def validate_params(p: WalkParams, where: str = "walk parameters") -> WalkParams
         ("gait.comHeight", p.gait.comHeight, 0.15, 0.32),
         ("gait.stepHeight", p.gait.stepHeight, 0.0, 0.06),
         ("gait.torsoPitch", p.gait.torsoPitch, -0.3, 0.5),
+        ("gait.strideFeedbackSteps", p.gait.strideFeedbackSteps, 2, 40),
+        ("gait.strideFeedbackGain", p.gait.strideFeedbackGain, 0.0, 1.0),
         ("gait.previewHorizon", p.gait.previewHorizon, 0.3, 3.0),
         ("gait.startRampTime", p.gait.startRampTime, 0.05, 3.0),
         ("gait.queuedStrideGainX", p.gait.queuedStrideGainX, 0.5, 1.5),
