@@ -71,7 +71,8 @@ def register(sub) -> None:
     fw = ws.add_parser("fastest", help="HSL 2026 Fastest Walk test: touchline to touchline across the field (simulator)")
     fw.add_argument("--field", default="hsl2026-small", help="field model (naokit field list; default hsl2026-small)")
     fw.add_argument("--speed", type=cc.finite_float(-10000, 10000, "mm/s"), default=None,
-                    help="forward request [mm/s] (default: the engine's maxSpeedX; beyond it: clipped and reported)")
+                    help="forward request [mm/s] (default 350, the fastest without falls on the tuning seeds; "
+                         "beyond the engine's maxSpeedX: clipped and reported)")
     fw.add_argument("--timeout", type=cc.positive_float("s", 3600), default=60.0, help="a run that has not finished after this is ended [s]")
     _common(fw)
     add_realism_args(fw)

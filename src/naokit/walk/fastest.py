@@ -8,13 +8,21 @@ torso, which starts on the outer edge of the near line and has finished when its
 projection crosses the outer edge of the far line. The clock starts when the walk request is
 made (the robot is already in its walking stance) and stops at the finish; the walk is
 compared with the ideal time at `IDEAL_SPEED` (350 mm/s, the issue's target). The robot
-walks at `speed` (default: the engine's `maxSpeedX`) and holds its heading with its own
+walks at `speed` (default `FASTEST_SPEED`, 350 mm/s, see below) and holds its heading with its own
 odometry (turn rate = -`HEADING_GAIN` x odometry heading, clipped): the robot never sees the
 simulator's ground truth. A fall ends the run (`fell: true`, no time); a run that does not
 finish within `timeout_s` is counted as not finished.
 
 The walk crosses at x = `CROSS_X` (between the centre circle and the penalty area), so it
 passes neither the ball on the centre mark nor a goal.
+
+Default request `FASTEST_SPEED` = 350 mm/s, not the engine's `maxSpeedX` (400 mm/s): the test
+scores a fall as a failure, and at 400 mm/s the realistic robots trip (the swing foot's toe
+catches the floor while the swing leg lags its plan at the joints' velocity limits; the robot
+pitches forward over it within ~0.7 s). On the tuning seeds 6000-6009 4 of 10 crossings fell at
+400 mm/s before the stride feedback and 3 of the first 7 with it; at 350 mm/s 1 of 10 before
+it (the stride feedback now walks a 350 mm/s request at ~360 mm/s instead of ~380). The
+engine's `maxSpeedX` stays 400 mm/s; `--speed 400` is the faster, riskier variant.
 """
 
 from __future__ import annotations
@@ -26,6 +34,7 @@ from naokit.errors import InputError
 from naokit.walk.params import WalkParams
 
 IDEAL_SPEED = 0.35  # [m/s] the issue's target speed; the ideal time is distance / this
+FASTEST_SPEED = 0.35  # [m/s] the default request (see the module docstring)
 HEADING_GAIN = 1.5  # [1/s] odometry heading error -> turn request
 CROSS_X = -2.0  # [m] field x of the walk (clear of the ball on the centre mark)
 
@@ -80,7 +89,7 @@ def fastest_walk(field_name: str = "hsl2026-small", speed: float | None = None, 
         raise InputError(f"timeout must be positive, got {timeout_s}")
     width, half = field_crossing(field_name)
     params = params or WalkParams()
-    v = params.limits.maxSpeedX if speed is None else float(speed)
+    v = min(FASTEST_SPEED, params.limits.maxSpeedX) if speed is None else float(speed)
     if not math.isfinite(v) or v <= 0:
         raise InputError(f"--speed must be a positive number, got {v}")
     robot = simio.make_robot(simio.faults_for("zero", seed), (CROSS_X, -half, math.pi / 2), seed=seed, noise=noise)
