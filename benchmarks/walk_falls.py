@@ -41,8 +41,11 @@ def keep_rows(out: dict, path: str) -> dict:
     done = {r["case"] for r in out["rows"]}
     kept = [(r, t) for r, t in zip(old_rows, old_table, strict=False) if r.get("case") not in done]
     for r, t in kept:
-        out["rows"].append({**r, "kept_from": old.get("command"), "kept_finished_at": old.get("finished_at")})
-        out["tables"][0]["rows"].append([f"{t[0]} (earlier run)", *t[1:]])
+        first = "kept_from" not in r  # kept twice: the run that measured it
+        out["rows"].append({**r, "kept_from": old.get("command") if first else r["kept_from"],
+                            "kept_finished_at": old.get("finished_at") if first else r.get("kept_finished_at")})
+        label = t[0] if str(t[0]).endswith("(earlier run)") else f"{t[0]} (earlier run)"
+        out["tables"][0]["rows"].append([label, *t[1:]])
     return out
 
 

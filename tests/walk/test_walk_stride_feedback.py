@@ -35,17 +35,19 @@ def test_gain_one_removes_a_constant_overshoot_in_one_window():
 
 @pytest.mark.parametrize("overshoot", [1.08, 1.19, 0.93])
 def test_half_gain_converges_geometrically_to_the_inverse_overshoot(overshoot):
-    fb = StrideFeedback(window=6, gain=0.5)
+    fb = StrideFeedback(window=6, gain=0.5, k_max=1.15)
     ks = _walk(fb, overshoot, 6 * 12 + 1)
     # in log space the error halves every window: after 12 windows |log(k r)| = |log r| / 2**12
     assert math.log(ks[-1] * overshoot) == pytest.approx(0.0, abs=abs(math.log(overshoot)) / 2 ** 11)
     assert fb.updates == 12
 
 
-def test_the_gain_is_clipped():
+def test_the_gain_is_clipped_and_by_default_never_lengthens_the_steps():
     fb = StrideFeedback(window=2, gain=1.0, k_min=0.7)
     ks = _walk(fb, 2.0, 20)
     assert min(ks) == pytest.approx(0.7)
+    fb = StrideFeedback(window=2, gain=1.0)  # legs that under-step: k would be 1 / 0.9
+    assert max(_walk(fb, 0.9, 20)) == 1.0 and fb.updates > 0
 
 
 def test_disturbed_steps_speed_changes_and_slow_walking_do_not_count():

@@ -20,7 +20,9 @@ Choices where the report is silent (written down here, as the report's engine is
 - `gait.strideScaleX` scales the planned forward step length: with 1.0 the simulated robot
   walked 10-13 % faster than requested at 150-300 mm/s, because the position servos lag
   during the swing and overshoot at touch-down (measured with `naokit walk run`); 0.91
-  brings the achieved speed within a few percent. Sideways and turning steps are not scaled.
+  brought the achieved speed within a few percent then; at 350 mm/s with 0.22 s steps realistic
+  robots walked +7..+19 % fast with it, which the stride feedback (`strideFeedback`,
+  `naokit.walk.stride_feedback`) now corrects per robot. Sideways and turning steps are not scaled.
 - `stepDuration` [s] is one step (single + double support); the report's engine used
   0.4 .. 1.0 s, this engine defaults to 0.22 s: with 0.25 s the simulated NAO saturated at
   ~345 mm/s however fast it was asked to walk (10 cm steps slip), with 0.22 s it walks

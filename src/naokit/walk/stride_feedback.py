@@ -15,7 +15,9 @@ the stride gain k (planned forward step = k x `strideScaleX` x request) becomes
     k <- clip(k x (C / M) ** gain, k_min, k_max).
 
 With gain 1 one window removes a constant overshoot exactly; `gain` < 1 averages the
-step-to-step noise of the odometry. A window counts only when the walked speed was constant
+step-to-step noise of the odometry. `k_max` = 1: the feedback only shortens steps (allowed up
+to 1.15 it lengthened them at 400 mm/s, where the odometry under-reads more than the legs
+overshoot, and the held-out 400 mm/s falls went from 6 to 12 of 20). A window counts only when the walked speed was constant
 and forward (>= `min_speed`) in all its steps and no push recovery acted (the engine tells:
 `disturbed()`); otherwise it is dropped and a new one starts. Sideways, turning and queued
 steps are not touched.
@@ -38,7 +40,7 @@ class StrideFeedback:
     window: int = 6  # steps per measurement (even: left and right steps alike)
     gain: float = 0.5  # fraction (in log space) of the measured ratio applied per window
     k_min: float = 0.7
-    k_max: float = 1.15
+    k_max: float = 1.0  # never longer steps than the fixed scale: at 400 mm/s that doubled the falls
     min_speed: float = 0.1  # [m/s] only while walking forward at least this fast
     k: float = 1.0  # the stride gain
     updates: int = 0
