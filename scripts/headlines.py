@@ -137,10 +137,12 @@ def _falls(r: Results) -> str:
 
 
 def _fastest(r: Results) -> str:
-    f = "fastest"
-    return (f"{r.cell('walk_speed', f, 'hsl2026-small', 'finished')}/{r.cell('walk_speed', f, 'hsl2026-small', 'runs')} "
-            f"finished, {r.cell('walk_speed', f, 'hsl2026-small', 'falls')} falls, median "
-            f"{r.cell('walk_speed', f, 'hsl2026-small', 'median time [s]')} s")
+    f = "fastest"  # every seed set's row (walk_speed --fastest-seeds), medians per set
+    t = r.table("walk_speed", f)
+    c = {k: t["columns"].index(k) for k in ("finished", "runs", "falls", "median time [s]")}
+    total = {k: sum(row[c[k]] for row in t["rows"]) for k in ("finished", "runs", "falls")}
+    medians = " / ".join(f"{row[c['median time [s]']]}" for row in t["rows"])
+    return f"{total['finished']}/{total['runs']} finished, {total['falls']} falls, median {medians} s"
 
 
 def _push(r: Results) -> str:
