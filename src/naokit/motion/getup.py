@@ -138,6 +138,12 @@ ABORT_TILT = math.radians(60.0)
 FACE_DOWN_TILT = math.radians(105.0)
 
 
+SQUAT_PITCH = math.radians(35.0)
+SQUAT_HOLD_S = 0.8
+SQUAT_ACCEL_GATE = True
+SQUAT_KNEE = 115.0
+
+
 def _front(variant: int = 0) -> list[KeyFrame]:
     s = stiffness(1.0, 1.0)
     d_ho, a_ho, hyp_ho, k_ho, ap_ho, d_sq, a_sq, hp_sq, ap_sq = ROCK_BACK[variant % len(ROCK_BACK)]
@@ -149,8 +155,8 @@ def _front(variant: int = 0) -> list[KeyFrame]:
         KeyFrame(0.3, pose((0, -30), (-40, -5, -90, -88, 0, 0), (-30, -18, -88, -5, -10, -20)), s, "push up"),
         KeyFrame(d_ho, pose((0, -30), (a_ho, 0, -120, -2, 0, 0), (hyp_ho, -20, -88, k_ho, ap_ho, 5),
                             right_leg=(hyp_ho, -20, -88, k_ho - 15, ap_ho + 28, 7)), s, "hands off"),
-        KeyFrame(d_sq, pose((0, -30), (a_sq, 20, 0, -5, 0, 0), (-50, 0, hp_sq, 100, ap_sq, -5)), s, "squat, arms push",
-                 pitch_below=math.radians(35.0), max_hold=0.8, abort_tilt=FACE_DOWN_TILT),
+        KeyFrame(d_sq, pose((0, -30), (a_sq, 20, 0, -5, 0, 0), (-50, 0, hp_sq, SQUAT_KNEE, ap_sq, -5)), s, "squat, arms push",
+                 pitch_below=SQUAT_PITCH, max_hold=SQUAT_HOLD_S, abort_tilt=FACE_DOWN_TILT, accel_gate=SQUAT_ACCEL_GATE),
         KeyFrame(0.4, pose((0, 0), (90, 30, 0, -2, 0, 0), (-40, 0, -60, 121, -41, 0)), s, "sit wide",
                  abort_tilt=ABORT_TILT),
         KeyFrame(0.5, pose((0, 0), (90, 7, 0, -2, 0, 0), (0, 0, -55, 121, -67, 0)), s, "squat closed",

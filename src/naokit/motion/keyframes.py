@@ -88,6 +88,10 @@ class KeyFrame:
     # go on with the next key frame as soon as the signed IMU pitch is above this [rad] while this key frame
     # plays (before its duration is over): the next phase starts the moment the IMU confirms this one worked
     advance_above: float | None = None
+    # the gates (`pitch_below`, `pitch_above`) read the body pitch from the accelerometer's gravity direction
+    # (`GravityPitch`: averaged over a few cycles, trusted only near 1 g) instead of the filtered IMU angle, which
+    # lags far behind during fast whole-body rotations; while the accelerometer is not trusted the gate stays shut
+    accel_gate: bool = False
 
 
 _HIP_PITCH = (JOINT_INDEX["LHipPitch"], JOINT_INDEX["RHipPitch"])
@@ -97,6 +101,36 @@ def imu_tilt(imu) -> float:
     """Torso tilt [rad] from the vertical by the IMU angles (0 upright, pi/2 lying, > pi/2 head
     down): the angle whose cosine is the torso z axis' vertical component cos(angleX) cos(angleY)."""
     return math.acos(max(-1.0, min(1.0, math.cos(float(imu.angle_x)) * math.cos(float(imu.angle_y)))))
+
+
+G = 9.81  # [m/s^2]
+GRAVITY_WINDOW = 5  # control cycles the accelerometer is averaged over (50 ms at 100 Hz)
+GRAVITY_TOLERANCE = 0.15  # the averaged specific force must be within this fraction of 1 g to be trusted
+
+
+class GravityPitch:
+    """The torso pitch [rad] (forwards > 0, as angleY) from the direction of gravity the accelerometer measures:
+    atan2(-a_x, hypot(a_y, a_z)) of the accelerometer averaged over the last `window` cycles. Only trusted
+    (`pitch()` not None) while the averaged specific force is within `tolerance` of 1 g, i.e. the torso is not
+    being accelerated hard (a throw, an impact), when the reading is gravity alone. Unlike an integrating angle
+    filter it has no memory beyond the window, so it cannot drift during fast rotations."""
+
+    def __init__(self, window: int = GRAVITY_WINDOW, tolerance: float = GRAVITY_TOLERANCE) -> None:
+        self.window, self.tolerance = int(window), float(tolerance)
+        self._buf: list[np.ndarray] = []
+
+    def update(self, accel) -> None:
+        self._buf.append(np.asarray(accel, dtype=float).copy())
+        if len(self._buf) > self.window:
+            self._buf.pop(0)
+
+    def pitch(self) -> float | None:
+        if len(self._buf) < self.window:
+            return None
+        a = np.mean(self._buf, axis=0)
+        if abs(float(np.linalg.norm(a)) - G) > self.tolerance * G:
+            return None
+        return math.atan2(-float(a[0]), math.hypot(float(a[1]), float(a[2])))
 
 
 def total_duration(frames: list[KeyFrame]) -> float:
@@ -129,6 +163,7 @@ class KeyframePlayer:
         self.done = False
         self.aborted = False  # a key frame's `abort_tilt` was exceeded
         self.gate_failed = False  # a key frame with `end_if_gate_fails` ended the motion
+        self.gravity = GravityPitch()  # fed every cycle, read by key frames with `accel_gate`
 
     @property
     def current(self) -> str:
@@ -141,7 +176,12 @@ class KeyframePlayer:
         return self._from + w * (f.angles - self._from), self._s_from + u * (f.stiffness - self._s_from)
 
     def _gated(self, f: KeyFrame) -> bool:
-        pitch = float(self.robot.imu().angle_y)
+        if f.accel_gate:
+            pitch = self.gravity.pitch()
+            if pitch is None:
+                return True  # the accelerometer does not show gravity alone: hold
+        else:
+            pitch = float(self.robot.imu().angle_y)
         return (f.pitch_below is not None and abs(pitch) > f.pitch_below) or \
             (f.pitch_above is not None and pitch < f.pitch_above)
 
@@ -154,6 +194,7 @@ class KeyframePlayer:
             return False
         self.t += self.dt
         self.elapsed += self.dt
+        self.gravity.update(self.robot.imu().accel)
         q, s = self.target()
         f = self.frames[self.index]
         if f.balance is not None:
