@@ -66,3 +66,24 @@ def test_gravity_pitch_reads_a_still_robots_pitch_and_distrusts_a_shove():
     for _ in range(5):
         shoved.update(np.asarray(r.imu().accel) + np.array([0.8 * 9.81, 0.0, 0.0]))
     assert shoved.pitch() is None
+
+
+@pytest.mark.slow
+def test_front_getup_on_a_tuning_seed_that_fell_forwards_out_of_the_squat_stands_on_both_feet():
+    """Tuning seed 501 (realistic): with the IMU-angle gate and knees at 100 deg this robot fell forwards out of
+    the squat on all three attempts (torso stuck at ~60 deg, hips and ankles at their torque limits). Now it
+    stands: torso upright by MuJoCo's truth and by the IMU, both soles loaded (FSRs from MuJoCo's sole contacts),
+    and in a squat the true torso pitch came below 45 deg (up over the feet)."""
+    seen, squat_true = {}, []
+
+    def watch(robot, getup):
+        p = getup.player
+        if p is not None and p.current == "squat, arms push":
+            squat_true.append(math.degrees(_true_pitch(robot)))
+        seen["imu"], seen["fsr"], seen["tilt"] = robot.imu(), robot.fsr(), math.degrees(robot.torso_tilt())
+
+    t = run_trial("front", 501, Realism("realistic"), on_cycle=watch)
+    assert t.success and t.detected == "front" and t.attempts <= 3
+    assert seen["tilt"] < 15.0 and abs(math.degrees(seen["imu"].angle_y)) < 15.0
+    assert float(np.sum(seen["fsr"].left)) > 10.0 and float(np.sum(seen["fsr"].right)) > 10.0
+    assert squat_true and min(squat_true) < math.degrees(SQUAT_PITCH) + 10.0  # the torso did come up in a squat

@@ -12,7 +12,8 @@ so the arms get under the back, then elbows and hips together).
 Closed loop: the key frames after the rock back carry an abort gate (`KeyFrame.abort_tilt`):
 when the IMU says the body is falling instead of rising (tilt beyond `ABORT_TILT`, or beyond
 `FACE_DOWN_TILT` while rocking back), the motion stops and the fall guard's safe fall
-(`naokit.motion.fall.FallGuard`) takes over until the robot lies still. While the squat closes and
+(`naokit.motion.fall.FallGuard`) takes over until the robot lies still. The squat after the rock back waits
+for the torso to be up by the accelerometer's gravity direction (`SQUAT_ACCEL_GATE`). While the squat closes and
 the robot stands, the hips get sagittal feedback from the IMU pitch (`KeyFrame.balance`,
 `BALANCE`): a torso pitching forwards is righted before it tips the robot over. The back motion's
 tip onto the front is gated on the IMU pitch (`pitch_above`; `end_below`: a tip that never came
@@ -138,6 +139,12 @@ ABORT_TILT = math.radians(60.0)
 FACE_DOWN_TILT = math.radians(105.0)
 
 
+# the squat after the rock back is held until the torso is up (pitch below SQUAT_PITCH, at most SQUAT_HOLD_S
+# longer), read from the accelerometer's gravity direction (`KeyFrame.accel_gate`; the filtered IMU angle lags the
+# rock back by up to 60 deg and opened the gate with the torso still at 40-50 deg, after which "sit wide" moved the
+# centre of mass over the toes); the knees bend to SQUAT_KNEE [deg] (was 100: robots stuck with the torso at ~60 deg,
+# hips and ankles at their torque limits, fell back onto their faces). Tuning seeds 500-549, 1-40, 101-129 (front):
+# 118/119 stood, 114/119 with the gravity gate alone, 113/119 with neither (docs/getup-world.md)
 SQUAT_PITCH = math.radians(35.0)
 SQUAT_HOLD_S = 0.8
 SQUAT_ACCEL_GATE = True

@@ -10,6 +10,8 @@ stiffness is interpolated linearly. A key frame may carry a gate (`pitch_below` 
 (or the signed pitch is above `pitch_above`), at most `max_hold` seconds longer (closed-loop timing, as the teams' keyframe engines wait for the body angle;
 with `end_below` a gate still closed then ends the motion if the pitch is below it, `gate_failed`). `cycle()` commands one control cycle and returns True
 while the motion runs; the caller steps the robot (as for the walking engine). A key frame's
+`accel_gate` makes its gate read the pitch from the accelerometer's gravity direction (`GravityPitch`) instead of
+the filtered IMU angle. A key frame's
 `abort_tilt` ends the motion early (`aborted`) when the IMU tilt (`imu_tilt`) passes it while
 that frame plays: the closed-loop check that a phase has brought the body where it should be.
 A key frame's `balance` (P, D) adds sagittal feedback while it plays: both hip pitches get
