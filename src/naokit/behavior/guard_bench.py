@@ -62,6 +62,13 @@ class LevelRow:
     stops_with: float = 0.0  # mean guard stops per pushed walk
     halved: bool = False  # falls_without > 0 and falls_with <= falls_without / 2
     rows: list[DirectionRow] = field(default_factory=list)
+    # seconds from the push: to the first stop (guarded walks that stopped), to each fall
+    stop_delays: list[float] = field(default_factory=list)
+    fall_delays_without: list[float] = field(default_factory=list)
+    fall_delays_with: list[float] = field(default_factory=list)
+
+
+FAST_FALL_S = 1.0  # a fall within this long after the push: within the step the push lands in
 
 
 @dataclass
@@ -230,7 +237,7 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
     for k in range(trials):
         name, d = DIRECTIONS[k % len(DIRECTIONS)]
         plan.append((name, d, 3.0 + float(rng.uniform(0.0, 0.5)), seed * 1000 + k))
-    jobs = [Job(f"push/{f:g}@{v * 1000:.0f}/{k}/{g}", _walk_once, (f, d, t_push, g, sd, seconds, v, cfg), seed=sd)
+    jobs = [Job(f"push/{f:g}@{v * 1000:.0f}/{k}/{g}", _walk_once, (f, d, t_push, g, sd, seconds, v, cfg, True), seed=sd)
             for f, v in levels for k, (_n, d, t_push, sd) in enumerate(plan) for g in (False, True)]
     free = [seed * 1000 + 500 + k for k in range(free_trials)]
     jobs += [Job(f"free/{v * 1000:.0f}/{k}/{g}", _walk_once, (0.0, 0.0, math.inf, g, sd, seconds, v, cfg), seed=sd)
@@ -239,8 +246,15 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
     for f, v in levels:
         lv = LevelRow(level_name(f, v), f, v, trials)
         rows = {name: DirectionRow(name, 0, 0, 0, 0.0) for name, _ in DIRECTIONS}
-        for k, (name, _d, _t, _sd) in enumerate(plan):
-            (f0, _, _, _), (f1, _, st, _) = next(out), next(out)
+        for k, (name, _d, t_push, _sd) in enumerate(plan):
+            (f0, _, _, log0), (f1, _, st, log1) = next(out), next(out)
+            first = next((row[0] for row in log1 if row[5] and row[0] >= t_push), None)
+            if first is not None:
+                lv.stop_delays.append(round(first - t_push, 3))
+            if f0 and log0:
+                lv.fall_delays_without.append(round(log0[-1][0] - t_push, 3))
+            if f1 and log1:
+                lv.fall_delays_with.append(round(log1[-1][0] - t_push, 3))
             r = rows[name]
             r.trials += 1
             r.falls_without += f0
@@ -300,6 +314,15 @@ def _tables(res: GuardBenchResult) -> list[dict]:
          "columns": ["push", "trials", "falls without", "falls with", "falls with / without [%]", "stops per trial", "halved"],
          "rows": [[lv.name, lv.trials, lv.falls_without, lv.falls_with, pct(lv.falls_with, lv.falls_without),
                    round(lv.stops_with, 2), "yes" if lv.halved else "no"] for lv in res.levels]},
+        {"name": "timing", "title": f"When the falls come: within {FAST_FALL_S:g} s of the push (hard: the step the push "
+                                    "lands in) or later, and when the stop comes",
+         "columns": ["push", f"falls without, < {FAST_FALL_S:g} s", "falls without, later", f"falls with, < {FAST_FALL_S:g} s",
+                     "falls with, later", "stop after the push, median [s]", "stop after the push, max [s]"],
+         "rows": [[lv.name, sum(t < FAST_FALL_S for t in lv.fall_delays_without),
+                   sum(t >= FAST_FALL_S for t in lv.fall_delays_without), sum(t < FAST_FALL_S for t in lv.fall_delays_with),
+                   sum(t >= FAST_FALL_S for t in lv.fall_delays_with),
+                   round(float(np.median(lv.stop_delays)), 2) if lv.stop_delays else None,
+                   round(max(lv.stop_delays), 2) if lv.stop_delays else None] for lv in res.levels]},
         {"name": "pushes", "title": f"{res.headline} (headline level) per push direction: falls without and with the "
                                     "instability stop",
          "columns": ["push", "trials", "falls without", "falls with", "stops per trial"],
