@@ -33,7 +33,7 @@ the calibration has to live with.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import cv2
@@ -41,6 +41,7 @@ import numpy as np
 
 from naokit.vision.matrix.camera_model import OPTICAL_FROM_CAMERA, CameraIntrinsics
 from naokit.vision.matrix.shots import Board
+from naokit.vision.matrix.sweep import CAMERA_TILT_RAD, reachable_pitch
 
 FIELD_GREEN = (45, 135, 55)  # BGR
 LINE_WHITE = (235, 235, 235)
@@ -249,11 +250,27 @@ class Placement:
     board_yaw: float  # direction of the board's rows
 
 
+def reachable(p: Placement) -> Placement:
+    """`p` with its head pitch inside the head's anti-collision range at its yaw
+    (`naokit.vision.matrix.sweep.reachable_pitch`); a board on the floor then moves out to where
+    the camera now looks (distance x tan(planned view angle) / tan(reachable view angle)), as the
+    person placing it would put it into the image."""
+    pitch = reachable_pitch(p.head_yaw, p.head_pitch)
+    if pitch == p.head_pitch:
+        return p
+    d = p.distance
+    if p.placement == "floor":
+        tilt = CAMERA_TILT_RAD[p.camera]
+        d = p.distance * math.tan(p.head_pitch + tilt) / math.tan(pitch + tilt)
+    return replace(p, head_pitch=pitch, distance=d)
+
+
 def standard_placements(rng: np.random.Generator, far: bool = True) -> list[Placement]:
     """The standard simulated set: head turned to 3 directions; per direction an A4 board
     lying 0.65-0.9 m away for the top camera and 0.45-0.6 m away for the bottom camera (the
     report's recommendation: <= 1 m), and with `far` an A4 board standing 1.3-1.8 m away for
-    the top camera (far points, so the error beyond 1 m can be measured)."""
+    the top camera (far points, so the error beyond 1 m can be measured). Head pitches beyond
+    the head's range at the yaw are brought inside it (`reachable`)."""
     out = []
     for yaw_deg in SIM_DIRECTIONS_DEG:
         yaw = math.radians(yaw_deg + rng.uniform(-5, 5))
@@ -268,7 +285,7 @@ def standard_placements(rng: np.random.Generator, far: bool = True) -> list[Plac
             out.append(Placement("top", yaw, math.radians(rng.uniform(4, 9)), "standing", d,
                                  yaw + math.radians(rng.uniform(-5, 5)),
                                  yaw + math.pi / 2 + math.radians(rng.uniform(-20, 20))))
-    return out
+    return [reachable(p) for p in out]
 
 
 def board_at(p: Placement, cols: int = A4_BOARD[0], rows: int = A4_BOARD[1],

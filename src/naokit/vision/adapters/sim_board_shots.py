@@ -44,7 +44,7 @@ from naokit.errors import InputError
 from naokit.field import DEFAULT_FIELD, load_field
 from naokit.fileio import atomic_write_bytes, atomic_write_json
 from naokit.robot.port import JOINT_INDEX
-from naokit.vision.adapters.board_render import SIM_DIRECTIONS_DEG, Placement, board_at
+from naokit.vision.adapters.board_render import SIM_DIRECTIONS_DEG, Placement, board_at, reachable
 from naokit.vision.adapters.sim_shots import (
     _sensor_truth,
     draw_real_faults,
@@ -95,7 +95,9 @@ def placements(rng: np.random.Generator, far: bool = True) -> list[Placement]:
     the feet (0.34-0.4 m, head pitch 14-18 deg: the bottom camera at a second head pitch), and
     with `far` two standing boards (top camera 1.3-1.8 m at 4-9 deg, bottom camera 1.2-1.5 m at
     -22..-18 deg). The second head pitch of each camera is what separates a camera's pan and roll
-    from the head's yaw (their rotation axes differ by the head pitch)."""
+    from the head's yaw (their rotation axes differ by the head pitch). At +-45 deg yaw the top
+    camera's floor board needs more pitch than the head's shell allows (~21 deg): it is taken at
+    the reachable pitch and lies farther out (`board_render.reachable`)."""
     out = []
     for yaw_deg in SIM_DIRECTIONS_DEG:
         yaw = math.radians(yaw_deg + rng.uniform(-5, 5))
@@ -113,7 +115,7 @@ def placements(rng: np.random.Generator, far: bool = True) -> list[Placement]:
                 floor("bottom", (14, 18), (0.34, 0.4))]
         if far:
             out += [standing("top", (4, 9), (1.3, 1.8)), standing("bottom", (-22, -18), (1.2, 1.5))]
-    return out
+    return [reachable(p) for p in out]
 
 
 def t_junction_pose(field_name: str) -> tuple[float, float, float]:

@@ -29,6 +29,9 @@ Sweeps (head poses; both cameras are captured at each):
   at 0.38 rad (for the upper camera); head speed 0.5 rad/s, 0.5 s wait after each motion.
 * `serpentine` - NaoTH-style serpentine sweep: 9 pans from -1.8 to 1.8 rad in 4 rows of head
   pitch (-0.3, 0.0, 0.25, 0.45 rad), direction alternating per row (36 poses).
+Every sweep's pitches are kept inside the head's anti-collision range at their yaw
+(`naokit.robot.head_limits`; e.g. B-Human's 0.38 rad becomes 0.31 rad at the 2.08 rad pans),
+as a real NAO's shell forces and the teams' head-limit tables do.
 """
 
 from __future__ import annotations
@@ -69,14 +72,16 @@ def sweep_poses(name: str, field_name: str | None = None, robot_pose: tuple[floa
             raise InputError(f"--sweep planned: no head pose shows field lines from the stated pose "
                              f"({pose[0]:.2f}, {pose[1]:.2f}) m on {fname} (the robot stands off the field?)")
         return poses
+    from naokit.vision.matrix.sweep import reachable_pitch  # the head's anti-collision range
+
     if name == "bhuman5":
         pans = [max(-HEAD_YAW_LIMIT, min(HEAD_YAW_LIMIT, p)) for p in (2.1, 1.0, 0.1, -1.0, -2.1)]
-        return [(p, -0.25) for p in pans] + [(p, 0.38) for p in reversed(pans)]
+        return [(p, reachable_pitch(p, -0.25)) for p in pans] + [(p, reachable_pitch(p, 0.38)) for p in reversed(pans)]
     if name == "serpentine":
         out = []
         for k, pitch in enumerate((-0.3, 0.0, 0.25, 0.45)):
             yaws = np.linspace(-1.8, 1.8, 9)
-            out += [(float(y), pitch) for y in (yaws if k % 2 == 0 else yaws[::-1])]
+            out += [(float(y), reachable_pitch(float(y), pitch)) for y in (yaws if k % 2 == 0 else yaws[::-1])]
         return out
     raise InputError(f"--sweep: {name!r} (use {', '.join(SWEEPS)})")
 

@@ -14,9 +14,12 @@ serving the cameras that see the floor at that pitch: top -0.15 .. 0.45 rad, bot
 0.15 rad), in each row `per_row` head yaws spread evenly over the yaw range in which the field
 model, projected through the nominal head chain at the stated pose, shows at least
 `MIN_VISIBLE_M` of line to one of the row's cameras (farther than the robot's own feet, nearer
-than `MAX_RANGE_M`, inside field + border), rows visited in a serpentine. Poses are within the NAO's head limits (at
-|HeadYaw| > `YAW_PITCH_LIMIT_YAW` the pitch is kept <= `YAW_PITCH_LIMIT`, where the shoulders
-limit it). Nothing here looks at an image: the plan only says where lines should be.
+than `MAX_RANGE_M`, inside field + border), rows visited in a serpentine. Poses are within the NAO's head limits:
+where a row's pitch is outside the range the shell allows at that yaw
+(`naokit.robot.head_limits`, Aldebaran's anti-collision table), the pose takes the nearest
+allowed pitch (`LIMIT_MARGIN` inside), so the rows narrow where the head cannot go (the top row
+0.45 rad is only reachable for |HeadYaw| < 19 deg, the bottom row -0.45 rad for < 57 deg).
+Nothing here looks at an image: the plan only says where lines should be.
 """
 
 from __future__ import annotations
@@ -26,12 +29,12 @@ import math
 import numpy as np
 
 from naokit.field import Field
+from naokit.robot.head_limits import clamp_head_pitch, within_head_limits
 from naokit.robot.kinematics import transform_camera_to_torso
 from naokit.vision.matrix.camera_model import OPTICAL_FROM_CAMERA, CameraIntrinsics
 
 HEAD_YAW_MAX = 2.03  # [rad] the approach (+0.05 rad) stays inside the NAO's +-2.0857
-YAW_PITCH_LIMIT_YAW = 1.4  # [rad] beyond this |HeadYaw| ...
-YAW_PITCH_LIMIT = 0.33  # [rad] ... HeadPitch at most this (shoulder contact)
+LIMIT_MARGIN = 0.02  # [rad] poses stay this far inside the head's anti-collision range
 PLAN_ROWS: tuple[tuple[float, tuple[str, ...]], ...] = (
     (-0.45, ("bottom",)), (-0.15, ("top", "bottom")), (0.15, ("top", "bottom")), (0.45, ("top",)))
 PER_ROW = 5
@@ -77,7 +80,13 @@ def visible_line_m(fld: Field, robot_pose: tuple[float, float, float], camera: s
 
 
 def pitch_allowed(head_yaw: float, head_pitch: float) -> bool:
-    return abs(head_yaw) <= YAW_PITCH_LIMIT_YAW or head_pitch <= YAW_PITCH_LIMIT
+    """True if the head can take this pose (inside the anti-collision range, `LIMIT_MARGIN` in)."""
+    return within_head_limits(head_yaw, head_pitch, margin=LIMIT_MARGIN - 1e-9)
+
+
+def reachable_pitch(head_yaw: float, head_pitch: float) -> float:
+    """The row pitch `head_pitch` [rad] moved into the range the head allows at `head_yaw`."""
+    return clamp_head_pitch(head_yaw, head_pitch, margin=LIMIT_MARGIN)
 
 
 def plan_sweep(fld: Field, robot_pose: tuple[float, float, float], intrinsics: CameraIntrinsics,
@@ -90,8 +99,9 @@ def plan_sweep(fld: Field, robot_pose: tuple[float, float, float], intrinsics: C
     out: list[tuple[float, float]] = []
     n_rows = 0
     for pitch, cams in rows:
-        ok = [float(y) for y in cands if pitch_allowed(y, pitch)
-              and max(visible_line_m(fld, robot_pose, c, float(y), pitch, intrinsics, samples) for c in cams) >= min_visible_m]
+        at = {float(y): reachable_pitch(float(y), pitch) for y in cands}
+        ok = [y for y, p in at.items()
+              if max(visible_line_m(fld, robot_pose, c, y, p, intrinsics, samples) for c in cams) >= min_visible_m]
         if not ok:
             continue
         lo, hi = min(ok), max(ok)
@@ -103,6 +113,6 @@ def plan_sweep(fld: Field, robot_pose: tuple[float, float, float], intrinsics: C
                 chosen.append(y)
         if n_rows % 2 == 1:  # serpentine: every second row runs backwards
             chosen = chosen[::-1]
-        out += [(y, pitch) for y in chosen]
+        out += [(y, at[y]) for y in chosen]
         n_rows += 1
     return out
