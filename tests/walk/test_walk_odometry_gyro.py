@@ -159,3 +159,20 @@ def test_gyro_heading_tracks_the_true_heading_better_than_the_legs_in_mujoco():
     g.calibrate()
     assert np.linalg.norm(true_bias) > math.radians(0.3)  # a bias worth removing
     assert abs(g.bias[2] - true_bias[2]) < math.radians(0.3)  # yaw axis: the settling sway is left
+
+
+def test_standstill_limit_is_strict_on_the_yaw_axis_only():
+    """A sway on the pitch axis barely moves the heading's bias (the heading rate sees w_y only
+    through sin(roll)); the same spread on the yaw axis is a turning robot."""
+    rng = np.random.default_rng(7)
+    sway = math.radians(3.0) * np.sqrt(2) * np.sin(np.arange(150) * 0.5)  # ~3 deg/s std
+    bias = np.radians([0.4, -0.7, 0.9])
+    g = GyroYaw(DT)
+    for k in range(150):
+        g.standstill(bias + np.array([0.0, sway[k], 0.0]) + rng.normal(0, SIGMA, 3))
+    assert g.calibrate(), g.fallback
+    assert np.degrees(g.bias[2]) == pytest.approx(0.9, abs=0.01)  # the yaw axis' bias is unaffected
+    g = GyroYaw(DT)
+    for k in range(150):
+        g.standstill(bias + np.array([0.0, 0.0, sway[k]]) + rng.normal(0, SIGMA, 3))
+    assert not g.calibrate() and "z axis" in g.fallback

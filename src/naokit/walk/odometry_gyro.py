@@ -21,9 +21,10 @@ per reading): the bias estimate is off by ~ sigma / sqrt(n) per axis (a heading 
 as T sigma / sqrt(n)), the integrated noise adds ~ sigma dt sqrt(T / dt); the bias drift
 (random walk) adds ~ q T^1.5 / sqrt(3). `expected_heading_sigma` gives the first two.
 
-Standstill check (`calibrate`): at least `min_samples` finite readings, and on each axis
-their standard deviation at most `max_std` (a robot still swaying after the transition to
-its stance is not at standstill). Otherwise - and for a reading that is not finite during the
+Standstill check (`calibrate`): at least `min_samples` finite readings, their standard
+deviation at most `max_std` on the yaw axis and `TILT_AXES_STD_FACTOR` x `max_std` on the
+roll/pitch axes, which the heading rate uses only through sin(roll) (a robot still swaying
+after the transition to its stance is not at standstill). Otherwise - and for a reading that is not finite during the
 walk - the rotation falls back to the leg odometry's (`Odometry`, see there): `fallback`
 says why, `rejected` counts the cycles; the pose never becomes NaN. No simulator import.
 """
@@ -35,9 +36,12 @@ import math
 import numpy as np
 
 MIN_STANDSTILL_SAMPLES = 20  # 0.2 s at 100 Hz: the bias to ~0.006 deg/s with the NAO's gyro noise
-STANDSTILL_MAX_STD = math.radians(2.0)  # [rad/s] per axis: above it the robot is not at standstill (the
-# simulated NAO still sways ~0.5 deg/s on its roll/pitch axes in the 0.5 s after its transition to the stance;
-# walking is tens of deg/s; the mean of a sway that returns is the bias)
+STANDSTILL_MAX_STD = math.radians(2.0)  # [rad/s] on the yaw (z) axis: above it the robot is not at standstill
+# (the simulated NAO still sways ~0.5 deg/s on its roll/pitch axes in the 0.5 s after its transition to the
+# stance; walking is tens of deg/s; the mean of a sway that returns is the bias)
+TILT_AXES_STD_FACTOR = 2.0  # the roll/pitch (x/y) axes may spread this many times more: the heading rate uses
+# w_y only through sin(roll) (< 0.1 for a robot on its feet) and w_x not at all, so a sway there barely moves
+# the heading's bias, while a robot that is walking or carried spreads tens of deg/s
 STANDSTILL_KEEP = 200  # the last 2 s of standstill readings are averaged (the bias drifts slowly)
 
 
@@ -78,11 +82,13 @@ class GyroYaw:
             return False
         s = np.array(self._samples)
         std = s.std(axis=0, ddof=1)
-        if np.any(std > self.max_std):
+        limit = self.max_std * np.array([TILT_AXES_STD_FACTOR, TILT_AXES_STD_FACTOR, 1.0])
+        if np.any(std > limit):
             self.bias = None
+            i = int(np.argmax(std / limit))
             self.fallback = (f"the robot was not standing still before the walk (gyro spread "
-                             f"{math.degrees(float(std.max())):.2f} deg/s > {math.degrees(self.max_std):.2f}): "
-                             "rotation from the leg odometry")
+                             f"{math.degrees(float(std[i])):.2f} deg/s on its {'xyz'[i]} axis > "
+                             f"{math.degrees(float(limit[i])):.2f}): rotation from the leg odometry")
             return False
         self.bias, self.bias_std, self.samples_used = s.mean(axis=0), std, n
         self.fallback = None
