@@ -73,3 +73,20 @@ def test_fitted_per_pose_readings_follow_the_true_reading_errors(line_set):
     true -= true.mean(axis=0)
     assert np.corrcoef(fitted[:, 0], true[:, 0])[0, 1] > 0.6  # HeadYaw: the pans' nuisance
     assert np.corrcoef(fitted[:, 1], true[:, 1])[0, 1] > 0.3
+
+
+def test_a_fit_leaves_the_callers_observations_as_recorded(line_set):
+    """The fit replaces each observation's shot by its fitted readings while it runs; a caller that
+    fits the same observations twice (the line bench: several parameter sets and reading models)
+    must get the recorded readings back, and the same answer."""
+    from naokit.vision.matrix.lines import MAX_FIT_POINTS_PER_SHOT, build_line_observations, calibrate_lines
+    from naokit.vision.matrix.shots import load_shot_set
+
+    ss = load_shot_set(line_set)
+    obs, _ = build_line_observations(ss)
+    obs = [o.thinned(MAX_FIT_POINTS_PER_SHOT) for o in obs]  # already thin: the fit uses these objects
+    recorded = [o.shot for o in obs]
+    first = calibrate_lines(ss, "hulks9", observations=obs)
+    assert [o.shot for o in obs] == recorded
+    second = calibrate_lines(ss, "hulks9", observations=obs)
+    assert second.offsets == pytest.approx(first.offsets, abs=1e-9)

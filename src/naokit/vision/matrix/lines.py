@@ -22,7 +22,10 @@ Pipeline:
    with a truncated cost (15 px), so offsets of 7-14 deg are found; then
    `scipy.optimize.least_squares` (trust-region reflective, soft-L1 loss, scale 1 px) over the
    chosen parameter set; points farther than max(3 px, 4 sigma) are dropped and the fit repeated.
-   Points projecting within 0.25 m of the robot (its own feet) or outside field + border are
+   A fit left above `RESTART_RMS_PX` (1 px; a good one is 0.3-0.4 px) has traded the body's
+   roll/tilt against both cameras' (a wrong basin: robot 23 of the day set at 2.2 px, offsets
+   1.7 deg off): it is restarted with the body rolled or tilted by 2 deg (`RESTART_BODY_DEG`)
+   and the best fit is kept. Points projecting within 0.25 m of the robot (its own feet) or outside field + border are
    not used.
 5. Per-pose readings (`readings="modelled"`, the default; `"fixed"` is the previous model): the
    head's recorded angles and the IMU's attitude are wrong by a different amount at every head
@@ -107,6 +110,8 @@ POSE = ("PoseX", "PoseY", "PoseYaw", "PoseZ", "PoseYawRate")
 MAX_HEIGHT_M = 0.02
 MIN_DRIFT_SPAN_S = 5.0  # the yaw drift is fitted when the capture times span at least this
 MAX_RMS_PX = 4.0  # after the fit; more = the lines do not match the field at the stated pose
+RESTART_RMS_PX = 1.0  # a fit left above this (a good one: 0.3-0.4 px at the simulated detector's noise) ...
+RESTART_BODY_DEG = ((2.0, 0.0), (0.0, -2.0), (-2.0, 0.0), (0.0, 2.0))  # ... restarts from these BodyRoll/Tilt
 # per head pose, the readings the chain uses (HeadYaw, HeadPitch, torso roll, torso pitch) are fitted
 # with a prior of READING_SIGMA_DEG each (see `LineProblem`): the NAO's encoder quantum (0.088 deg)
 # and 0.1 deg of gear play, both uniform, give sqrt((0.088^2 + 0.1^2) / 12) = 0.04 deg per joint; the
@@ -608,32 +613,18 @@ def build_line_observations(shot_set, detector: LineDetectorParams | None = None
     return obs, empty
 
 
-def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
-                    observations: Sequence[LineObservation] | None = None,
-                    readings: str = DEFAULT_READING_MODEL) -> LineCalibration:
-    """Fit the chosen offsets to a field-line shot set (see the module docstring). `readings`:
-    `modelled` (default) fits every head pose's reading errors with their prior, `fixed` takes the
-    recorded readings as exact (the previous model: per-pose errors then reach the offsets)."""
-    if readings not in READING_MODELS:
-        raise InputError(f"--readings: {readings!r} (use {', '.join(READING_MODELS)})")
-    if shot_set.kind != "lines":
-        raise InputError(f"{shot_set.source}: not a field-line shot set (kind {shot_set.kind!r}); use --method chessboard")
-    names = parameter_set(params)
-    fld = load_field(shot_set.field_name)
-    if observations is None:
-        observations, empty = build_line_observations(shot_set)
-    else:
-        empty = [o.shot.image for o in observations if len(o.pixels) == 0]
-    observations = [o.thinned(MAX_FIT_POINTS_PER_SHOT) for o in observations]
-    cams_needed = {n.rsplit("_", 1)[1] for n in names if n.startswith("Camera")}
-    problem = LineProblem(observations, fld, shot_set.robot_pose, names)
+def _fit(observations, fld: Field, robot_pose, names, cams_needed, readings: str,
+         start: dict[str, float]) -> tuple[LineProblem, np.ndarray, float]:
+    """One fit from `start` (the camera grid search, the robust least squares, two rounds of
+    outlier removal, the readings from the second round): (problem, x, RMS px). The problem
+    works on copies of the observations (it replaces their shots by the fitted readings)."""
+    problem = LineProblem([dataclasses.replace(o) for o in observations], fld, robot_pose, names)
     for cam in sorted(cams_needed):
         shots_with = sum(1 for o in problem.observations if o.shot.camera == cam)
         if shots_with < MIN_SHOTS_PER_CAMERA:
             raise InputError(f"field-line calibration: only {shots_with} {cam}-camera image(s) show field lines "
                              f"(at least {MIN_SHOTS_PER_CAMERA} needed: too few samples)")
-    zero = check_offsets({})
-    init = _grid_init(problem, zero)
+    init = _grid_init(problem, start)
     problem.select_points(init)
     counts = problem.points_per_camera()
     for cam in sorted(cams_needed):
@@ -679,6 +670,39 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
     noise = max(float(np.sqrt(np.mean(r**2))) if r.size else 1.0, 0.05)
     if problem.model_readings:  # the prior's weight and the covariance's noise: the same figure
         problem.reading_prior_px = noise
+    return problem, x, noise
+
+
+def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
+                    observations: Sequence[LineObservation] | None = None,
+                    readings: str = DEFAULT_READING_MODEL) -> LineCalibration:
+    """Fit the chosen offsets to a field-line shot set (see the module docstring). `readings`:
+    `modelled` (default) fits every head pose's reading errors with their prior, `fixed` takes the
+    recorded readings as exact (the previous model: per-pose errors then reach the offsets)."""
+    if readings not in READING_MODELS:
+        raise InputError(f"--readings: {readings!r} (use {', '.join(READING_MODELS)})")
+    if shot_set.kind != "lines":
+        raise InputError(f"{shot_set.source}: not a field-line shot set (kind {shot_set.kind!r}); use --method chessboard")
+    names = parameter_set(params)
+    fld = load_field(shot_set.field_name)
+    if observations is None:
+        observations, empty = build_line_observations(shot_set)
+    else:
+        empty = [o.shot.image for o in observations if len(o.pixels) == 0]
+    observations = [o.thinned(MAX_FIT_POINTS_PER_SHOT) for o in observations]
+    cams_needed = {n.rsplit("_", 1)[1] for n in names if n.startswith("Camera")}
+    problem, x, noise = _fit(observations, fld, shot_set.robot_pose, names, cams_needed, readings, check_offsets({}))
+    if noise > RESTART_RMS_PX and {"BodyRoll", "BodyTilt"} <= set(names):
+        # a wrong basin (the body's roll/tilt traded against both cameras'): restart with the body tilted
+        for roll, tilt in RESTART_BODY_DEG:
+            start = check_offsets({"BodyRoll": math.radians(roll), "BodyTilt": math.radians(tilt)})
+            cand = _fit(observations, fld, shot_set.robot_pose, names, cams_needed, readings, start)
+            if cand[2] < noise:
+                problem, x, noise = cand
+            if noise <= RESTART_RMS_PX:
+                break
+    span = float(np.ptp(problem.times)) if problem.fit_drift else 1.0
+    zero = check_offsets({})
     ob = observability(problem, x, noise)
     # points are not independent along a line (neighbouring scan lines see the same edge):
     # the standard deviations are a lower bound; judged against MAX_STD_DEG
