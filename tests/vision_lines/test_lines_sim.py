@@ -79,7 +79,11 @@ def test_a_fit_leaves_the_callers_observations_as_recorded(line_set):
     """The fit replaces each observation's shot by its fitted readings while it runs; a caller that
     fits the same observations twice (the line bench: several parameter sets and reading models)
     must get the recorded readings back, and the same answer."""
-    from naokit.vision.matrix.lines import MAX_FIT_POINTS_PER_SHOT, build_line_observations, calibrate_lines
+    from naokit.vision.matrix.lines import (
+        MAX_FIT_POINTS_PER_SHOT,
+        build_line_observations,
+        calibrate_lines,
+    )
     from naokit.vision.matrix.shots import load_shot_set
 
     ss = load_shot_set(line_set)
