@@ -711,9 +711,11 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
     drift = float(x[len(names) + 4]) if problem.fit_drift else None
     turned = 0.0 if drift is None else abs(math.degrees(drift)) * span  # over the collection
     moved = math.hypot(dx, dy) > MAX_POSE_M or turned > MAX_POSE_DEG
-    if not bad and not moved and noise <= MAX_RMS_PX and abs(math.degrees(dyaw)) > MAX_POSE_DEG:
-        # a good fit that turned the robot far: a parameter that nearly duplicates the robot's yaw
-        # (e.g. HeadPan) traded off against it - its lower-bound std hides what the fit shows
+    if not bad and not moved and noise <= MAX_RMS_PX:
+        # a parameter that nearly duplicates the robot's yaw (HeadPan: a turn about the torso's
+        # vertical, the yaw's twin up to the torso's lean) trades off against it, however far the
+        # fit turned the robot - its lower-bound std hides what the correlation shows (a 0.21 deg
+        # std on a HeadPan 6 deg off, the robot turned 5.8 deg with it)
         bad = [n for n in names if abs(ob.correlation(n, "PoseYaw")) > YAW_TWIN_CORRELATION]
     if bad and not moved and noise <= MAX_RMS_PX:  # fits well, but does not determine some parameters
         raise InputError("field-line calibration: the shots do not determine " + ", ".join(
