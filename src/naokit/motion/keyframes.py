@@ -215,12 +215,7 @@ class KeyframePlayer:
             self.done = True
             return True
         if f.advance_above is not None and self.t < f.duration - 1e-9 and float(self.robot.imu().angle_y) > f.advance_above:
-            self._from, self._s_from = q, s  # the next key frame starts from the posture commanded now
-            self.index += 1
-            self.t = 0.0
-            if self.index >= len(self.frames):
-                self.done = True
-                self.index = len(self.frames) - 1
+            self._next_frame(q, s)  # the next key frame starts from the posture commanded now
             return True
         if self.t >= f.duration - 1e-9:
             if self._gated(f):
@@ -232,10 +227,14 @@ class KeyframePlayer:
                     self.frames = self.frames[:self.index + 1]
                     self.done = True
                     return True
-            self._from, self._s_from = f.angles, f.stiffness
-            self.index += 1
-            self.t = 0.0
-            if self.index >= len(self.frames):
-                self.done = True
-                self.index = len(self.frames) - 1
+            self._next_frame(f.angles, f.stiffness)
         return True
+
+    def _next_frame(self, q: np.ndarray, s: np.ndarray) -> None:
+        """Go on to the next key frame, interpolating from posture `q` / stiffness `s`."""
+        self._from, self._s_from = q, s
+        self.index += 1
+        self.t = 0.0
+        if self.index >= len(self.frames):
+            self.done = True
+            self.index = len(self.frames) - 1
