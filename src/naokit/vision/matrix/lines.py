@@ -25,8 +25,8 @@ Pipeline:
    A fit left above `RESTART_RMS_PX` (1 px; a good one is 0.3-0.4 px) has traded the body's
    roll/tilt against both cameras' (a wrong basin: robot 23 of the day set at 2.2 px, offsets
    1.7 deg off): it is restarted with the body rolled or tilted by 2 deg (`RESTART_BODY_DEG`)
-   and the best fit is kept. Points projecting within 0.25 m of the robot (its own feet) or outside field + border are
-   not used.
+   and the best fit is kept. Points projecting within 0.25 m of the robot (its own feet) or
+   outside field + border are not used.
 5. Per-pose readings (`readings="modelled"`, the default; `"fixed"` is the previous model): the
    head's recorded angles and the IMU's attitude are wrong by a different amount at every head
    pose (where the head comes to rest inside the gears' play and the encoder quantum, ~0.04 deg;
@@ -220,6 +220,11 @@ class LineProblem:
         self._set_pose(self.pose_correction)
         self.masks = [np.ones(len(o.pixels), dtype=bool) for o in self.observations]
         self.evaluations = 0
+
+    @property
+    def time_span(self) -> float:
+        """The capture times' span [s] the yaw drift is scaled by (1 when the drift is not fitted)."""
+        return float(np.ptp(self.times)) if self.fit_drift else 1.0
 
     @property
     def n_params(self) -> int:
@@ -634,7 +639,7 @@ def _fit(observations, fld: Field, robot_pose, names, cams_needed, readings: str
     npose = problem.n_pose
     x0 = np.array([init[n] for n in names] + [0.0] * npose)
     bound = math.radians(BOUND_DEG)
-    span = float(np.ptp(problem.times)) if problem.fit_drift else 1.0
+    span = problem.time_span
     pb = np.array([2 * MAX_POSE_M, 2 * MAX_POSE_M, math.radians(2 * MAX_POSE_DEG), MAX_HEIGHT_M,
                    math.radians(2 * MAX_POSE_DEG) / span])[:npose]
     lo = np.concatenate([np.full(len(names), -bound), -pb])
@@ -701,7 +706,7 @@ def calibrate_lines(shot_set, params: str | Sequence[str] = DEFAULT_PARAM_SET,
                 problem, x, noise = cand
             if noise <= RESTART_RMS_PX:
                 break
-    span = float(np.ptp(problem.times)) if problem.fit_drift else 1.0
+    span = problem.time_span
     zero = check_offsets({})
     ob = observability(problem, x, noise)
     # points are not independent along a line (neighbouring scan lines see the same edge):

@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from naokit.field import Field
-from naokit.robot.head_limits import clamp_head_pitch, within_head_limits
+from naokit.robot.head_limits import clamp_head_pitch
 from naokit.robot.kinematics import transform_camera_to_torso
 from naokit.vision.matrix.camera_model import OPTICAL_FROM_CAMERA, CameraIntrinsics
 
@@ -77,11 +77,6 @@ def visible_line_m(fld: Field, robot_pose: tuple[float, float, float], camera: s
         v = intrinsics.fy * P[:, 1] / z + intrinsics.cy
     inside = keep & (z > 0.05) & (u >= 0) & (u <= intrinsics.width - 1) & (v >= 0) & (v <= intrinsics.height - 1)
     return float(inside.sum()) * SAMPLE_M
-
-
-def pitch_allowed(head_yaw: float, head_pitch: float) -> bool:
-    """True if the head can take this pose (inside the anti-collision range, `LIMIT_MARGIN` in)."""
-    return within_head_limits(head_yaw, head_pitch, margin=LIMIT_MARGIN - 1e-9)
 
 
 def reachable_pitch(head_yaw: float, head_pitch: float) -> float:
