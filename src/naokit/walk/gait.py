@@ -36,8 +36,11 @@ requests; queued footsteps also take off the constant part of the overshoot per 
 (`gait.queuedStrideOffsetX`, `queuedStrideGainX`, see `to_plan`). Two frames: the *plan frame* (`feet`, what
 the legs are told) and the *command frame* (`command_feet`, `body_pose()`: where the feet are
 meant to land; the frame of `enqueue`). A step's forward distance from its stance foot is
-`strideScaleX` times shorter in the plan frame; sideways and turning parts and backward
-steps are the same in both.
+`strideScaleX` x `stride_gain` times as long in the plan frame (the stride gain is the
+engine's stride feedback, 1 without it; it applies to queued footsteps as to speed steps, and
+each planned step keeps the gain it was planned with, so the command frame stays where the
+feet are meant to land when the gain changes); sideways and turning parts and backward steps
+are the same in both.
 """
 
 from __future__ import annotations
@@ -96,6 +99,7 @@ class PlannedStep:
     shift_from: float = 0.0  # single-support fraction at which the change was made
     abort: tuple | None = None  # early touch-down: (time, swing foot (x, y, z, yaw) then)
     redirect: tuple | None = None  # capture step: (single-support fraction, swing foot (x, y) then)
+    gain: float = 1.0  # the stride gain it was planned with (command frame <-> plan frame)
 
 
 @dataclass
@@ -159,6 +163,7 @@ class Gait:
         self._height = PchipInterpolator([0.0, 1 / 6, 2 / 6, 3 / 6, 4 / 6, 5 / 6, 1.0], [0.0, *hp, 0.0])
         self.steps_taken = 0
         self.stride_gain = 1.0  # forward steps x this (the engine's stride feedback)
+        self._queue_gain = 1.0  # the stride gain of the queued footsteps (see `enqueue`)
         self._hold = 0  # steps still to be closing steps (after an early touch-down)
         self._back_speed = 0.0  # ... or backward steps at this speed [m/s]
 
@@ -185,8 +190,10 @@ class Gait:
         Raises `InfeasibleFootstep` naming the step and the reason; nothing is queued then.
         """
         feet, cmd, nxt = self._feet_after_committed(command=True)
+        if not self.queue:  # queued steps keep the stride gain of the time they were queued
+            self._queue_gain = self.stride_gain
         for s in self.queue:
-            cmd[s.side] = self.to_command(s.pose, feet[other(s.side)], cmd[other(s.side)])
+            cmd[s.side] = self.to_command(s.pose, feet[other(s.side)], cmd[other(s.side)], self._queue_gain)
             feet[s.side] = s.pose
             nxt = other(s.side)
         new = []
@@ -197,30 +204,31 @@ class Gait:
             why = check_footstep(s, cmd[stance], self.params)
             if why:
                 raise InfeasibleFootstep(f"footstep {i} ({s.side} to x={s.pose.x:.3f} y={s.pose.y:.3f} m): {why}")
-            planned = Footstep(s.side, self.to_plan(s.pose, cmd[stance], feet[stance]))
+            planned = Footstep(s.side, self.to_plan(s.pose, cmd[stance], feet[stance], self._queue_gain))
             feet[s.side], cmd[s.side] = planned.pose, s.pose
             nxt = other(s.side)
             new.append(planned)
         self.queue.extend(new)
         self._dirty = True
 
-    def to_plan(self, pose: Pose2D, stance_cmd: Pose2D, stance_plan: Pose2D) -> Pose2D:
-        """A swing-foot pose, command frame -> plan frame, given its stance foot in both."""
+    def to_plan(self, pose: Pose2D, stance_cmd: Pose2D, stance_plan: Pose2D, gain: float | None = None) -> Pose2D:
+        """A swing-foot pose, command frame -> plan frame, given its stance foot in both;
+        `gain`: the stride gain (default the current `stride_gain`)."""
         rel = pose.relative_to(stance_cmd)
         if rel.x > 0:
             g = self.params.gait  # affine: the overshoot has a constant part per step
             o, k, x0 = g.queuedStrideOffsetX, g.queuedStrideGainX, 2.0 * g.queuedStrideOffsetX
             x = (rel.x - o) / k if rel.x >= x0 else rel.x * (x0 - o) / (k * x0)
-            rel = Pose2D(x * g.strideScaleX, rel.y, rel.theta)
+            rel = Pose2D(x * g.strideScaleX * (self.stride_gain if gain is None else gain), rel.y, rel.theta)
         return stance_plan.compose(rel)
 
-    def to_command(self, pose: Pose2D, stance_plan: Pose2D, stance_cmd: Pose2D) -> Pose2D:
+    def to_command(self, pose: Pose2D, stance_plan: Pose2D, stance_cmd: Pose2D, gain: float | None = None) -> Pose2D:
         """The inverse of `to_plan`."""
         rel = pose.relative_to(stance_plan)
         if rel.x > 0:
             g = self.params.gait
             o, k, x0 = g.queuedStrideOffsetX, g.queuedStrideGainX, 2.0 * g.queuedStrideOffsetX
-            x, p0 = rel.x / g.strideScaleX, (x0 - o) / k
+            x, p0 = rel.x / (g.strideScaleX * (self.stride_gain if gain is None else gain)), (x0 - o) / k
             rel = Pose2D(x * k + o if x >= p0 else x * k * x0 / (x0 - o), rel.y, rel.theta)
         return stance_cmd.compose(rel)
 
@@ -231,7 +239,7 @@ class Gait:
         nxt = None
         if self.steps:
             cur = self.steps[0]
-            cmd[cur.swing] = self.to_command(cur.target, cur.support, cmd[other(cur.swing)])
+            cmd[cur.swing] = self.to_command(cur.target, cur.support, cmd[other(cur.swing)], cur.gain)
             feet[cur.swing] = cur.target
             nxt = other(cur.swing)
         return (feet, cmd, nxt) if command else (feet, nxt)
@@ -248,7 +256,7 @@ class Gait:
         """Body pose (command frame) once the current step and the next planned one are done."""
         feet = dict(self.command_feet)
         for s in self.steps[:2]:
-            feet[s.swing] = self.to_command(s.target, s.support, feet[other(s.swing)])
+            feet[s.swing] = self.to_command(s.target, s.support, feet[other(s.swing)], s.gain)
         return midpose(feet[LEFT], feet[RIGHT])
 
     def body_pose(self) -> Pose2D:
@@ -274,6 +282,7 @@ class Gait:
         stop_budget = max(1, p.gait.stopSteps)
         hold = self._hold
         while t < horizon_end and len(out) < 64:
+            gain = self.stride_gain
             if hold > 0 and not queue and (not self.request.is_zero() or not speed.is_zero()):
                 hold -= 1  # after an early touch-down: step back (or close the feet) before walking on
                 back = SpeedState(vx=-self._back_speed)
@@ -281,6 +290,7 @@ class Gait:
                 speed = SpeedState()  # then re-accelerate from standing
             elif queue:  # alternation was checked by `enqueue`
                 fs = queue.pop(0)
+                gain = self._queue_gain
             elif not self.request.is_zero() or not speed.is_zero():
                 if out or self._no_accel_step < self.steps_taken:  # a recovery holds the next step's speed
                     speed = speed.toward(self.request, tstep, p)
@@ -298,7 +308,8 @@ class Gait:
                                                    fs.pose.y + self._pending_shift[1], fs.pose.theta))
                 if check_footstep(shifted, feet[other(swing)], p) is None:
                     fs = shifted
-            out.append(PlannedStep(swing, feet[swing], fs.pose, feet[other(swing)], t, t + tss, t + tstep))
+            out.append(PlannedStep(swing, feet[swing], fs.pose, feet[other(swing)], t, t + tss, t + tstep,
+                                   gain=gain))
             feet[swing] = fs.pose
             swing = other(swing)
             t += tstep
@@ -554,7 +565,7 @@ class Gait:
         if self.steps and self.t >= self.steps[0].t_end - 1e-9:
             done = self.steps.pop(0)
             self.command_feet[done.swing] = self.to_command(done.target, done.support,
-                                                            self.command_feet[other(done.swing)])
+                                                            self.command_feet[other(done.swing)], done.gain)
             self.feet[done.swing] = done.target
             self.steps_taken += 1
             if self.steps:

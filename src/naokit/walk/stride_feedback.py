@@ -19,8 +19,9 @@ step-to-step noise of the odometry. `k_max` = 1: the feedback only shortens step
 to 1.15 it lengthened them at 400 mm/s, where the odometry under-reads more than the legs
 overshoot, and the held-out 400 mm/s falls went from 6 to 12 of 20). A window counts only when the walked speed was constant
 and forward (>= `min_speed`) in all its steps and no push recovery acted (the engine tells:
-`disturbed()`); otherwise it is dropped and a new one starts. Sideways, turning and queued
-steps are not touched.
+`disturbed()`); otherwise it is dropped and a new one starts. Sideways and turning steps are
+not touched; queued footsteps are planned with the gain k the feedback left (the gait's
+`to_plan`), which does not change while footsteps are queued.
 
 What it cannot fix: slip of the stance foot (the leg odometry does not see it) and the
 odometry's own scale error (it under-read the true progress by ~3 % on the tuning seeds),
