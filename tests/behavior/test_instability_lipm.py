@@ -31,7 +31,7 @@ def _lipm(x0: float, v0: float, t: float) -> tuple[float, float]:
     return x0 * c + v0 / W * s, x0 * W * s + v0 * c
 
 
-def _run(cfg: GuardConfig, x0: float, v0: float, axis: str, seconds: float = 1.0):
+def _run(cfg: GuardConfig, x0: float, v0: float, axis: str, seconds: float = 1.0, walk_speed: float | None = None):
     """Feed the pendulum (after 0.5 s standing still at zero tilt); returns (first stop time
     after the start of the motion or None, the per-sample analytic capture points)."""
     g = InstabilityGuard(cfg)
@@ -45,7 +45,7 @@ def _run(cfg: GuardConfig, x0: float, v0: float, axis: str, seconds: float = 1.0
         xis.append((t, x + v / W))
         # pitch forward (+angleY) moves the CoM forward; roll positive (+angleX) leans to the robot's right
         if axis == "pitch":
-            s = g.update(0.0, x / H, t0 + t, 0.0, v / H)
+            s = g.update(0.0, x / H, t0 + t, 0.0, v / H, walk_speed=walk_speed)
         else:
             s = g.update(x / H, 0.0, t0 + t, v / H, 0.0)
         if s.stopped:
@@ -147,3 +147,16 @@ def test_guard_bench_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
         assert main(["behavior", "guard-bench", "--trials", "1", "--free-trials", "0", *argv]) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+
+
+def test_falling_backwards_stops_only_above_back_above_speed():
+    # the same backward-diverging pendulum (xi crosses -0.07 m after 0.1-0.5 s): at a walked speed
+    # at or below `back_above_speed` the frontal push is the engine's impulse recovery's, no stop
+    cfg = GuardConfig(com_height=H, rate_filter_time=1e-9, tilt_mean_time=1e9, capture_threshold_back=0.07,
+                      back_above_speed=0.31)
+    for speed, stops in ((0.35, True), (0.31, False), (0.0, False), (None, True)):
+        t_stop, xis = _run(cfg, -0.002, -0.02, "pitch", walk_speed=speed)
+        if stops:
+            assert t_stop == pytest.approx(_first_over(xis, 0.07), abs=1e-9), speed
+        else:
+            assert t_stop is None and _first_over(xis, 0.07) is not None, speed

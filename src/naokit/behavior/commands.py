@@ -62,6 +62,9 @@ def register(sub) -> None:
     gb.add_argument("--seconds", type=cc.positive_float("s", 3600), default=6.0, help="walking time per trial [s] (default: 6)")
     gb.add_argument("--speed", type=cc.positive_float("mm/s", 1000), default=300.0, help="walking speed [mm/s] (default: 300)")
     gb.add_argument("--seed", type=cc.seed, default=1, help="random seed (default: 1)")
+    gb.add_argument("--also-seed", type=cc.seed, action="append", default=None, metavar="SEED",
+                    help="a further robot seed set walked with the same levels and speeds, reported apart "
+                    "(repeatable; the top-level figures stay --seed's)")
     gb.add_argument("--levels", default=None, help="push levels FORCE@SPEED (N@mm/s), comma-separated, every one "
                     "on the same scenarios (default: 20@<--speed>)")
     gb.add_argument("--headline", default=None, help="the push level of the top-level figures (default: the first)")
@@ -257,6 +260,8 @@ def _guard_bench(args) -> int:
     from naokit.behavior.config import load_config
     from naokit.behavior.instability import InstabilityGuard
 
+    if args.seed in (args.also_seed or []) or len(set(args.also_seed or [])) < len(args.also_seed or []):
+        raise InputError("--also-seed: each seed set once, and not --seed's")
     cfg = load_config(args.config).guard
     InstabilityGuard(cfg)  # a bad [guard] table is an InputError here, before any walk
     from naokit.executor import executor_from_args
@@ -266,6 +271,7 @@ def _guard_bench(args) -> int:
         res = run_guard_bench(trials=args.trials, seconds=args.seconds, seed=args.seed, out_dir=Path(args.out),
                               speed=args.speed / 1000.0, free_trials=args.free_trials, executor=executor,
                               levels=levels, headline=headline, free_speeds=free_speeds, cfg=cfg,
+                              also_seeds=args.also_seed,
                               progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
     finally:
         executor.close()
@@ -273,7 +279,8 @@ def _guard_bench(args) -> int:
                    f"--seconds {args.seconds:g} --speed {args.speed:g} --seed {args.seed} --realism {args.realism}"
                    + (f" --levels {args.levels}" if args.levels else "") + (f" --headline {args.headline}" if args.headline else "")
                    + (f" --free-speeds {','.join(f'{v:g}' for v in args.free_speeds)}" if args.free_speeds else "")
-                   + (f" --config {args.config}" if args.config else ""))
+                   + (f" --config {args.config}" if args.config else "")
+                   + "".join(f" --also-seed {sd}" for sd in args.also_seed or []))
     _emit(dataclasses.asdict(res), args.json, res.text())
     return 0 if res.available else 1
 

@@ -84,6 +84,8 @@ class GuardConfig:
     # is paused until the walk resumes (the halt's own deceleration looks like a frontal push to it,
     # and its backward capture steps tipped the stopping robot backwards: of the 20 N tuning pushes
     # from the side or behind, 3 of 30 fell with the halt alone, 0 with the pause; False = the previous halt)
+    halt_pause_steps: int = 0  # with the pause: steps taken after the halt before the impulse
+    # recovery is back on (0: until the walk resumes)
     mode: str = "capture"  # "capture" (capture-point error from tilt deviation and tilt rate,
     # acts within ~0.1 s of a push) or "angle" (the report's ring-buffer means of |angle| above)
     com_height: float = 0.26  # [m] pendulum height of the capture-point estimate
@@ -96,6 +98,8 @@ class GuardConfig:
     # walking engine's impulse recovery's (it slows the walk by the push's velocity change). At 0.07
     # the stop's halt (with the pause below) took over from it: 3 of 10 frontal 20 N pushes fell on the
     # tuning seeds 2000-2039, 0 at 1.0
+    back_above_speed: float = 0.0  # [m/s] falling backwards stops the walk only while the walked
+    # forward speed is above this (where the engine's impulse recovery, balance.impulseMaxSpeed, is off)
     tilt_mean_time: float = 2.0  # [s] running mean of the tilt (the walk's own lean drops out)
     rate_filter_time: float = 0.05  # [s] low-pass of the tilt rate (0.02 lets heel-strike spikes
     # of the gyro through: undisturbed peaks 0.039-0.065 instead of 0.030-0.054; a push is seen

@@ -30,12 +30,11 @@ from pathlib import Path
 import numpy as np
 
 from naokit.behavior.config import GuardConfig
-from naokit.behavior.instability import InstabilityGuard
+from naokit.behavior.instability import EngineStop, InstabilityGuard
 from naokit.errors import InputError
 
 PUSH_FORCE = 20.0  # [N]
 PUSH_DURATION = 0.1  # [s]
-STEP_IN_PLACE_SPEED = 1e-6  # [m/s] a non-zero request keeps the engine stepping on the spot
 DIRECTIONS = (("from the right", math.pi / 2), ("from the left", -math.pi / 2),
               ("from behind", 0.0), ("from the front", math.pi))  # push direction rel. to the heading
 
@@ -110,6 +109,9 @@ class GuardBenchResult:
     free: list[SpeedRow] = field(default_factory=list)
     target_met: bool = False  # headline level halved and speed loss <= 10 %
     seeds: str = ""
+    robots: str = ""  # the pushed robot seeds, "1000-1039"
+    free_robots: str = ""  # the undisturbed ones, "1500-1519"
+    also: list = field(default_factory=list)  # further seed sets (`also_seeds`), each a GuardBenchResult
     plot: str = ""
     guard: dict = field(default_factory=dict)
     tables: list = field(default_factory=list)
@@ -131,6 +133,9 @@ class GuardBenchResult:
                          f"without, {f.speed_with * 1000:.0f} with the guard: speed loss {f.speed_loss:.1%}, "
                          f"{f.false_stops} false stops")
         lines.append(f"target {'met' if self.target_met else 'NOT met'} (headline falls halved, speed loss <= 10 %)")
+        for a in self.also:
+            lines.append(f"also robot seeds {a.seeds}:")
+            lines += ["  " + line for line in a.text().splitlines()[1:]]
         if self.plot:
             lines.append(f"plot: {self.plot}")
         return "\n".join(lines)
@@ -163,16 +168,14 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
 
     robot = make_robot(None, (-4.0, 2.0, 0.0), seed=seed)
     eng = WalkingEngine(robot)
-    impulse_on = eng.params.balance.impulseRecovery
     eng.start()
     guard = InstabilityGuard(cfg)
+    stop = EngineStop(eng, guard, active=use_guard)
     t0 = robot.time()
     p0 = robot.true_pose_torso_to_world()[:2, 3].copy()
-    eng.set_speed(speed, 0.0, 0.0)
     pushed = False
     log = []
     fell = False
-    walking = True
     while robot.time() - t0 < seconds:
         t = robot.time() - t0
         if force > 0 and not pushed and t >= push_at:
@@ -181,22 +184,7 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
             robot.push((force * math.cos(yaw), force * math.sin(yaw), 0.0), PUSH_DURATION)
             pushed = True
         imu = robot.imu()
-        s = guard.update(imu.angle_x, imu.angle_y, t, float(imu.gyro[0]), float(imu.gyro[1]))
-        want = not (use_guard and s.stopped)
-        if use_guard and guard.new_stop:
-            if cfg.stop_mode == "halt":
-                eng.halt()
-                if cfg.halt_pauses_impulse:  # the halt's own deceleration is not a frontal push
-                    eng.params.balance.impulseRecovery = False
-            elif cfg.stop_mode == "slow":  # the walked speed drops at once (Gait.reduce_speed)
-                eng.gait.reduce_speed(max(0.0, eng.gait.speed.vx - min(speed, cfg.slow_speed)))
-        if want != walking:
-            stop_speed = {"step_in_place": STEP_IN_PLACE_SPEED, "slow": min(speed, cfg.slow_speed)}.get(cfg.stop_mode, 0.0)
-            if want or cfg.stop_mode != "halt":
-                eng.set_speed(speed if want else stop_speed, 0.0, 0.0)
-            if want:
-                eng.params.balance.impulseRecovery = impulse_on
-            walking = want
+        s = stop.cycle(imu, t, (speed, 0.0, 0.0))
         info = eng.cycle()
         robot.step()
         if record:
@@ -213,12 +201,14 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
                     speed: float = 0.3, cfg: GuardConfig | None = None, free_trials: int = 5,
                     force: float = PUSH_FORCE, progress=None, executor=None,
                     levels: list[tuple[float, float]] | None = None, headline: tuple[float, float] | None = None,
-                    free_speeds: list[float] | None = None) -> GuardBenchResult:
+                    free_speeds: list[float] | None = None, also_seeds: list[int] | None = None) -> GuardBenchResult:
     """`levels` [(force N, speed m/s)] (default [(force, speed)]): every level walks the same
     scenarios (robot seeds, push times and directions), each without and with the guard;
     `headline` (default the first level) gives the top-level figures. `free_speeds` (default
     [speed]) are the undisturbed walks' speeds. `executor` (naokit.executor, default serial) runs
-    the independent walks; the results do not depend on it (each walk is seeded)."""
+    the independent walks; the results do not depend on it (each walk is seeded). `also_seeds`:
+    further seed sets walked with the same levels and speeds, each reported apart (`also`, and
+    their own rows in the levels, timing and speed tables); the top-level figures are `seed`'s."""
     from naokit.executor import Job
     from naokit.walk.bench import _sweep
 
@@ -230,6 +220,8 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
     free_speeds = list(free_speeds or [speed])
     res = GuardBenchResult(True, speed=free_speeds[0], force=headline[0], trials=trials, free_trials=free_trials,
                            guard=dict(vars(cfg)), headline=level_name(*headline),
+                           robots=f"{seed * 1000}-{seed * 1000 + trials - 1}",
+                           free_robots=f"{seed * 1000 + 500}-{seed * 1000 + 500 + free_trials - 1}",
                            seeds=f"{seed * 1000}..{seed * 1000 + trials - 1} pushed, "
                                  f"{seed * 1000 + 500}..{seed * 1000 + 500 + free_trials - 1} undisturbed")
     rng = np.random.default_rng(seed)
@@ -298,6 +290,13 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
         res.speed_loss = max(f.speed_loss for f in res.free)
     head = next(lv for lv in res.levels if (lv.force, lv.speed) == headline)
     res.target_met = head.halved and res.speed_loss <= 0.10
+    for sd in also_seeds or []:
+        if sd == seed:
+            raise InputError(f"seed set {sd} is given twice")
+        sub = run_guard_bench(trials, seconds, sd, None, speed, cfg, free_trials, force, progress, executor, levels,
+                              headline, free_speeds)
+        sub.tables, sub.guard = [], {}  # the top level has them
+        res.also.append(sub)
     res.tables = _tables(res)
     if out_dir is not None:
         res.plot = str(plot_guard_trace(out_dir / "guard_trace.png", headline[0], seed, seconds, headline[1], cfg))
@@ -308,31 +307,39 @@ def _tables(res: GuardBenchResult) -> list[dict]:
     def pct(a: int, b: int):
         return round(100.0 * a / b) if b else None
 
+    sets = [res, *res.also]
     return [
         {"name": "levels", "title": f"{res.push_duration:.1f} s pushes, the same scenarios without and with the instability "
-                                    f"stop (headline: {res.headline})",
-         "columns": ["push", "trials", "falls without", "falls with", "falls with / without [%]", "stops per trial", "halved"],
-         "rows": [[lv.name, lv.trials, lv.falls_without, lv.falls_with, pct(lv.falls_with, lv.falls_without),
-                   round(lv.stops_with, 2), "yes" if lv.halved else "no"] for lv in res.levels]},
+                                    f"stop, per robot seed set (headline: {res.headline}, robots {res.robots})",
+         "columns": ["push", "robots", "trials", "falls without", "falls with", "falls with / without [%]", "stops per trial",
+                     "halved"],
+         "rows": [[lv.name, r.robots, lv.trials, lv.falls_without, lv.falls_with, pct(lv.falls_with, lv.falls_without),
+                   round(lv.stops_with, 2), "yes" if lv.halved else "no"] for r in sets for lv in r.levels]},
         {"name": "timing", "title": f"When the falls come: within {FAST_FALL_S:g} s of the push (hard: the step the push "
                                     "lands in) or later, and when the stop comes",
-         "columns": ["push", f"falls without, < {FAST_FALL_S:g} s", "falls without, later", f"falls with, < {FAST_FALL_S:g} s",
-                     "falls with, later", "stop after the push, median [s]", "stop after the push, max [s]"],
-         "rows": [[lv.name, sum(t < FAST_FALL_S for t in lv.fall_delays_without),
+         "columns": ["push", "robots", f"falls without, < {FAST_FALL_S:g} s", "falls without, later",
+                     f"falls with, < {FAST_FALL_S:g} s", "falls with, later", "stop after the push, median [s]",
+                     "stop after the push, max [s]"],
+         "rows": [[lv.name, r.robots, sum(t < FAST_FALL_S for t in lv.fall_delays_without),
                    sum(t >= FAST_FALL_S for t in lv.fall_delays_without), sum(t < FAST_FALL_S for t in lv.fall_delays_with),
                    sum(t >= FAST_FALL_S for t in lv.fall_delays_with),
                    round(float(np.median(lv.stop_delays)), 2) if lv.stop_delays else None,
-                   round(max(lv.stop_delays), 2) if lv.stop_delays else None] for lv in res.levels]},
-        {"name": "pushes", "title": f"{res.headline} (headline level) per push direction: falls without and with the "
-                                    "instability stop",
+                   round(max(lv.stop_delays), 2) if lv.stop_delays else None] for r in sets for lv in r.levels]},
+        {"name": "directions", "title": "Every push level per direction and robot seed set: falls without -> with the stop",
+         "columns": ["push", "robots", *[n for n, _ in DIRECTIONS]],
+         "rows": [[lv.name, r.robots, *[next((f"{d.falls_without} -> {d.falls_with}" for d in lv.rows if d.direction == n), None)
+                                        for n, _ in DIRECTIONS]] for r in sets for lv in r.levels]},
+        {"name": "pushes", "title": f"{res.headline} (headline level, robots {res.robots}) per push direction: falls "
+                                    "without and with the instability stop",
          "columns": ["push", "trials", "falls without", "falls with", "stops per trial"],
          "rows": [[r.direction, r.trials, r.falls_without, r.falls_with, round(r.stops_with, 2)] for r in res.rows]
          + [["all", res.trials, res.falls_without, res.falls_with, None]]},
         {"name": "speed", "title": "Undisturbed walks: speed with and without the instability stop",
-         "columns": ["speed [mm/s]", "walks", "speed without [mm/s]", "speed with [mm/s]", "speed loss [%]", "false stops",
-                     "falls without", "falls with"],
-         "rows": [[round(f.speed * 1000), f.walks, round(f.speed_without * 1000), round(f.speed_with * 1000),
-                   round(100 * f.speed_loss, 1), f.false_stops, f.falls_without, f.falls_with] for f in res.free]},
+         "columns": ["speed [mm/s]", "robots", "walks", "speed without [mm/s]", "speed with [mm/s]", "speed loss [%]",
+                     "false stops", "falls without", "falls with"],
+         "rows": [[round(f.speed * 1000), r.free_robots, f.walks, round(f.speed_without * 1000), round(f.speed_with * 1000),
+                   round(100 * f.speed_loss, 1), f.false_stops, f.falls_without, f.falls_with]
+                  for r in sets for f in r.free]},
     ]
 
 

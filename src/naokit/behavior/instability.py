@@ -82,6 +82,7 @@ class InstabilityGuard:
         self._rate = [0.0, 0.0]
         self._calm_since: float | None = None
         self.capture_error = (0.0, 0.0)  # (forward, sideways) [m]
+        self._walk_speed: float | None = None
 
     def _buffer_mean(self, buf: deque[float]) -> float:
         if not buf:
@@ -91,10 +92,12 @@ class InstabilityGuard:
         return abs(sum(buf) / len(buf))
 
     def update(self, angle_x: float, angle_y: float, time: float = 0.0,
-               gyro_x: float | None = None, gyro_y: float | None = None) -> GuardSample:
+               gyro_x: float | None = None, gyro_y: float | None = None,
+               walk_speed: float | None = None) -> GuardSample:
         """Feed one IMU sample (angles [rad], time [s], optionally the gyro's roll/pitch rates
-        [rad/s]); returns the sample and the decision. A non-finite reading counts as unstable
-        (safe stop)."""
+        [rad/s] and the walked forward speed [m/s], for `back_above_speed`); returns the sample and
+        the decision. A non-finite reading counts as unstable (safe stop)."""
+        self._walk_speed = walk_speed
         self.new_stop = False
         if not (math.isfinite(angle_x) and math.isfinite(angle_y)):
             if not self.stopped:
@@ -145,7 +148,10 @@ class InstabilityGuard:
         e_lat = h * ((angle_x - self._mean[0]) + self._rate[0] / omega)
         e_fwd = h * ((angle_y - self._mean[1]) + self._rate[1] / omega)
         self.capture_error = (e_fwd, e_lat)
-        thr_pitch = c.capture_threshold_fwd if e_fwd >= 0 else c.capture_threshold_back
+        back = c.capture_threshold_back
+        if self._walk_speed is not None and not self._walk_speed > c.back_above_speed:
+            back = math.inf  # the walking engine's impulse recovery takes frontal pushes at this speed
+        thr_pitch = c.capture_threshold_fwd if e_fwd >= 0 else back
         over = abs(e_lat) > c.capture_threshold_lat or abs(e_fwd) > thr_pitch
         calm = (abs(e_lat) < c.release_factor * c.capture_threshold_lat
                 and abs(e_fwd) < c.release_factor * thr_pitch)
@@ -178,3 +184,73 @@ class InstabilityGuard:
                 return MotionRequest("step_in_place")
             return MotionRequest("stand")
         return request
+
+
+STEP_IN_PLACE_SPEED = 1e-6  # [m/s] a non-zero request keeps the engine stepping on the spot
+
+
+class EngineStop:
+    """The motion layer's side of the stop, every control cycle: the robot's IMU (angles and
+    gyro) and the engine's walked speed into the guard, and the guard's decision onto a walking
+    engine (`naokit.walk.engine.WalkingEngine`, used through its methods only). The benchmark
+    (`naokit.behavior.guard_bench`) and the Player's motion layer (`Player.motion_cycle`) both
+    act through this class, so the benchmarked stop is the one a Player gets.
+
+    On a new stop: ``halt`` -> `engine.halt()`, the impulse push recovery paused
+    (`halt_pauses_impulse`) until the walk resumes or, with `halt_pause_steps` > 0, until that
+    many steps after the halt (the halt's own deceleration is over);
+    ``slow`` -> the walked speed drops at once to `slow_speed`; ``stand`` / ``step_in_place``
+    change the walk request only. While stopped the request is the stop's; on resume the caller's
+    request again. `active = False` feeds the guard but never acts (the benchmark's walk without
+    the stop)."""
+
+    def __init__(self, engine, guard: InstabilityGuard, active: bool = True):
+        self.engine, self.guard, self.active = engine, guard, active
+        self.walking = True
+        self._last: tuple[float, float, float] | None = None  # the request last given to the engine
+        self._impulse_on = bool(engine.params.balance.impulseRecovery)
+        self._paused_at: int | None = None  # steps_taken when the halt paused the impulse recovery
+
+    def cycle(self, imu, time: float, request: tuple[float, float, float]) -> GuardSample:
+        """Feed one IMU reading (`angle_x`, `angle_y`, `gyro`) at `time` [s] with the caller's walk
+        request (vx, vy, vtheta) and act on the engine; call before `engine.cycle()`."""
+        eng, cfg = self.engine, self.guard.cfg
+        gyro = getattr(imu, "gyro", None)
+        gx, gy = (float(gyro[0]), float(gyro[1])) if gyro is not None else (None, None)
+        walked = float(eng.gait.speed.vx) if eng.gait is not None else None
+        s = self.guard.update(imu.angle_x, imu.angle_y, time, gx, gy, walk_speed=walked)
+        request = tuple(float(v) for v in request)
+        if not self.active:
+            if request != self._last:
+                eng.set_speed(*request)
+                self._last = request
+            return s
+        if self.guard.new_stop:
+            if cfg.stop_mode == "halt":
+                eng.halt()
+                if cfg.halt_pauses_impulse:  # the halt's own deceleration is not a frontal push
+                    eng.params.balance.impulseRecovery = False
+                    self._paused_at = eng.gait.steps_taken
+            elif cfg.stop_mode == "slow":  # the walked speed drops at once (Gait.reduce_speed)
+                eng.gait.reduce_speed(max(0.0, eng.gait.speed.vx - min(request[0], cfg.slow_speed)))
+        if (self._paused_at is not None and cfg.halt_pause_steps > 0
+                and eng.gait.steps_taken >= self._paused_at + cfg.halt_pause_steps):
+            eng.params.balance.impulseRecovery = self._impulse_on  # the halt's deceleration is over
+            self._paused_at = None
+        want = not s.stopped
+        if want and (not self.walking or request != self._last):
+            eng.set_speed(*request)
+            self._last = request
+        if want != self.walking:
+            if want:
+                eng.params.balance.impulseRecovery = self._impulse_on
+                self._paused_at = None
+            elif cfg.stop_mode == "slow":
+                k = min(1.0, cfg.slow_speed / max(math.hypot(request[0], request[1]), 1e-9))
+                eng.set_speed(request[0] * k, request[1] * k, request[2] * k)
+            elif cfg.stop_mode in ("stand", "step_in_place"):
+                eng.set_speed(STEP_IN_PLACE_SPEED if cfg.stop_mode == "step_in_place" else 0.0, 0.0, 0.0)
+            if not want:
+                self._last = None
+            self.walking = want
+        return s

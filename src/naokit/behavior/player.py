@@ -1,7 +1,8 @@
 """One robot's standard game behaviour (report 7.3): the agent selection at start-up, then the
 game-state handling and the parallel parts - role decision, head control, body control,
 display control - as options of the state-machine engine, plus the instability guard on the
-motion request. Reads a `WorldState`, the decoded GameController packets and team messages;
+motion request (on a walking engine the motion layer owns: `attach_engine` / `motion_cycle`, the
+benchmarked stop, naokit.behavior.instability.EngineStop). Reads a `WorldState`, the decoded GameController packets and team messages;
 returns `Requests`, an optional outgoing team message and the GameController return data.
 
 Parallel parts of the "playing" state (executed in this order every frame; a later part may
@@ -30,7 +31,7 @@ from naokit.behavior.approach import ApproachWeight, approach_weight
 from naokit.behavior.config import BehaviorConfig
 from naokit.behavior.engine import Engine, Option, State
 from naokit.behavior.gamestate import CHEST_LED, GAME_STATES, GameInfo, GameStateMachine
-from naokit.behavior.instability import InstabilityGuard
+from naokit.behavior.instability import EngineStop, GuardSample, InstabilityGuard
 from naokit.behavior.team import SendPolicy, TeamDecision
 from naokit.behavior.world import BLUE, GREEN, MotionRequest, Requests, WorldState
 from naokit.net.gamecontrol import GameControlData, ReturnData
@@ -64,6 +65,7 @@ class Player:
         self.decision = TeamDecision(player, self.cfg.team)
         self.policy = SendPolicy(self.cfg.team, players=players_on_team)
         self.guard = InstabilityGuard(self.cfg.guard)
+        self.engine_stop: EngineStop | None = None  # see attach_engine()
         self.seq = 0
         self.bumper_hits: list[float] = []
         self._bumper_prev = False
@@ -147,6 +149,26 @@ class Player:
             scale = 1.0 if f.world.ball_age < 2.0 else 0.3
             f.req.leds["eyes"] = tuple(c * scale for c in base)
 
+    # ---- the instability stop on a walking engine ---------------------------------------
+    def attach_engine(self, engine) -> EngineStop:
+        """The motion layer owns `engine` (a `naokit.walk.engine.WalkingEngine`): from now on the
+        instability stop runs every control cycle in `motion_cycle` - the benchmarked stop
+        (`EngineStop`: the IMU's angles and gyro, the halt with the impulse pause or the capture
+        step) - instead of on the behaviour frame's angles; `step` still turns walk requests into
+        stand requests while it is stopped. Call again after replacing the engine."""
+        if self.engine_stop is not None:
+            self.guard = InstabilityGuard(self.cfg.guard)
+        self.engine_stop = EngineStop(engine, self.guard)
+        return self.engine_stop
+
+    def motion_cycle(self, imu, time: float, request: tuple[float, float, float]) -> GuardSample:
+        """One control cycle of the motion layer, before `engine.cycle()`: the IMU reading
+        (`angle_x`, `angle_y`, `gyro`) and the walk request (vx, vy, vtheta) the motion layer
+        made of this Player's motion request; the stop acts on the attached engine."""
+        if self.engine_stop is None:
+            raise RuntimeError("Player.motion_cycle needs attach_engine(engine) first")
+        return self.engine_stop.cycle(imu, time, request)
+
     # ---- one frame -----------------------------------------------------------------------
     def step(self, world: WorldState, packets: list[GameControlData] = (), messages: list[TeamMessage] = ()):
         """One behaviour frame. Returns (requests, team message to send or None, return data)."""
@@ -176,7 +198,8 @@ class Player:
         chasing = self.decision.decide(now, w if eligible else math.inf, eligible, excluded)
         f = Frame(world, info, Requests(), weight, chasing)
         self.engine.run(f, now)
-        self.guard.update(world.angle_x, world.angle_y, now)
+        if self.engine_stop is None:  # else the motion layer feeds it every control cycle
+            self.guard.update(world.angle_x, world.angle_y, now, world.gyro_x, world.gyro_y)
         f.req.motion = self.guard.filter(f.req.motion)
         if info.stopped:
             f.req.motion = MotionRequest("freeze")  # HSL emergency stop: not even a stand-up

@@ -32,6 +32,8 @@ class WorldState:
     buttons: Buttons = field(default_factory=no_buttons)
     angle_x: float = 0.0  # IMU roll [rad]
     angle_y: float = 0.0  # IMU pitch [rad]
+    gyro_x: float | None = None  # IMU roll rate [rad/s] (None: the stop differentiates the angles)
+    gyro_y: float | None = None  # IMU pitch rate [rad/s]
     fallen: bool = False
 
 
