@@ -114,3 +114,17 @@ def test_motion_cycle_without_an_engine_is_an_error_and_nan_imu_stops():
     bot.attach_engine(eng)
     s = bot.motion_cycle(_Imu(math.nan, 0.0, math.nan, 0.0), 0.0, (0.3, 0.0, 0.0))
     assert s.stopped and eng.gait.request.vx == 0.0
+
+
+def test_above_pause_max_speed_the_halt_leaves_the_impulse_recovery_on():
+    # the walked speed at the stop (the engine's, just started: ~0) above pause_max_speed = -1: no pause
+    import dataclasses
+
+    cfg = BehaviorConfig()
+    cfg.guard = dataclasses.replace(cfg.guard, pause_max_speed=-1.0)
+    bot = Player(5, 2, cfg)
+    eng = _standing_engine()
+    bot.attach_engine(eng)
+    bot.motion_cycle(_Imu(0.0, 0.0, 0.0, 0.0), 0.0, (0.3, 0.0, 0.0))
+    bot.motion_cycle(_Imu(0.0, 0.0, 5.0, 0.0), 0.01, (0.3, 0.0, 0.0))
+    assert bot.guard.stopped and eng.gait.speed.vx == 0.0 and eng.params.balance.impulseRecovery is True

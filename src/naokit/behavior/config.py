@@ -84,8 +84,13 @@ class GuardConfig:
     # is paused until the walk resumes (the halt's own deceleration looks like a frontal push to it,
     # and its backward capture steps tipped the stopping robot backwards: of the 20 N tuning pushes
     # from the side or behind, 3 of 30 fell with the halt alone, 0 with the pause; False = the previous halt)
-    halt_pause_steps: int = 0  # with the pause: steps taken after the halt before the impulse
-    # recovery is back on (0: until the walk resumes)
+    pause_max_speed: float = 0.31  # [m/s] the pause only when the walked speed at the stop is at most
+    # this (10: always, the previous default): above it the impulse recovery was off
+    # (balance.impulseMaxSpeed) and is left to act once the halt has slowed the walk (tuning 20 N at
+    # 350 mm/s: 19 -> 11 falls, 19 -> 13 with the pause; at 300 mm/s 20 N 5 -> 1 with the pause, 5 -> 5 without)
+    halt_steps_in_place: bool = False  # after the halt the engine keeps stepping on the spot (its push
+    # recoveries can still place the feet) instead of standing (tuning 25 N at 300 mm/s: 14 -> 14
+    # falls, 14 -> 10 standing: sideways-pushed robots stepping on the spot fell backwards)
     mode: str = "capture"  # "capture" (capture-point error from tilt deviation and tilt rate,
     # acts within ~0.1 s of a push) or "angle" (the report's ring-buffer means of |angle| above)
     com_height: float = 0.26  # [m] pendulum height of the capture-point estimate
@@ -94,12 +99,13 @@ class GuardConfig:
     capture_threshold_fwd: float = 0.07  # [m] falling forwards (undisturbed realistic walks peak
     # at 0.030-0.054 with the 0.05 s rate filter: the walk's own pitch rocking under backlash and
     # turf; 0.04, tuned on ideal walks, stopped 13 times in 5 undisturbed realistic walks)
-    capture_threshold_back: float = 1.0  # [m] falling backwards; 1.0 = never: a frontal push is the
-    # walking engine's impulse recovery's (it slows the walk by the push's velocity change). At 0.07
-    # the stop's halt (with the pause below) took over from it: 3 of 10 frontal 20 N pushes fell on the
-    # tuning seeds 2000-2039, 0 at 1.0
-    back_above_speed: float = 0.0  # [m/s] falling backwards stops the walk only while the walked
-    # forward speed is above this (where the engine's impulse recovery, balance.impulseMaxSpeed, is off)
+    capture_threshold_back: float = 0.07  # [m] falling backwards (see `back_above_speed`; 1.0 = never,
+    # the previous default). At 300 mm/s a halt on top of the impulse recovery felled 3 of 10 frontal
+    # 20 N tuning pushes (seeds 2000-2039) that the engine alone survives
+    back_above_speed: float = 0.31  # [m/s] falling backwards stops the walk only while the walked
+    # forward speed is above this: at and below it a frontal push is the walking engine's impulse
+    # recovery's (balance.impulseMaxSpeed 0.31), above it that recovery is off (tuning 20 N at
+    # 350 mm/s, seeds 2000-2039: 19 -> 15 falls with the halt alone, 19 -> 13 with this stop)
     tilt_mean_time: float = 2.0  # [s] running mean of the tilt (the walk's own lean drops out)
     rate_filter_time: float = 0.05  # [s] low-pass of the tilt rate (0.02 lets heel-strike spikes
     # of the gyro through: undisturbed peaks 0.039-0.065 instead of 0.030-0.054; a push is seen

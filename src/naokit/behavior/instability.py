@@ -196,9 +196,9 @@ class EngineStop:
     (`naokit.behavior.guard_bench`) and the Player's motion layer (`Player.motion_cycle`) both
     act through this class, so the benchmarked stop is the one a Player gets.
 
-    On a new stop: ``halt`` -> `engine.halt()`, the impulse push recovery paused
-    (`halt_pauses_impulse`) until the walk resumes or, with `halt_pause_steps` > 0, until that
-    many steps after the halt (the halt's own deceleration is over);
+    On a new stop: ``halt`` -> `engine.halt()`, the impulse push recovery paused until the walk
+    resumes (`halt_pauses_impulse`, when the walked speed at the stop is at most
+    `pause_max_speed`), the engine then standing or stepping on the spot (`halt_steps_in_place`);
     ``slow`` -> the walked speed drops at once to `slow_speed`; ``stand`` / ``step_in_place``
     change the walk request only. While stopped the request is the stop's; on resume the caller's
     request again. `active = False` feeds the guard but never acts (the benchmark's walk without
@@ -209,7 +209,6 @@ class EngineStop:
         self.walking = True
         self._last: tuple[float, float, float] | None = None  # the request last given to the engine
         self._impulse_on = bool(engine.params.balance.impulseRecovery)
-        self._paused_at: int | None = None  # steps_taken when the halt paused the impulse recovery
 
     def cycle(self, imu, time: float, request: tuple[float, float, float]) -> GuardSample:
         """Feed one IMU reading (`angle_x`, `angle_y`, `gyro`) at `time` [s] with the caller's walk
@@ -228,15 +227,12 @@ class EngineStop:
         if self.guard.new_stop:
             if cfg.stop_mode == "halt":
                 eng.halt()
-                if cfg.halt_pauses_impulse:  # the halt's own deceleration is not a frontal push
-                    eng.params.balance.impulseRecovery = False
-                    self._paused_at = eng.gait.steps_taken
+                if cfg.halt_pauses_impulse and walked is not None and walked <= cfg.pause_max_speed:
+                    eng.params.balance.impulseRecovery = False  # the halt's deceleration is no frontal push
+                if cfg.halt_steps_in_place:
+                    eng.set_speed(STEP_IN_PLACE_SPEED, 0.0, 0.0)
             elif cfg.stop_mode == "slow":  # the walked speed drops at once (Gait.reduce_speed)
                 eng.gait.reduce_speed(max(0.0, eng.gait.speed.vx - min(request[0], cfg.slow_speed)))
-        if (self._paused_at is not None and cfg.halt_pause_steps > 0
-                and eng.gait.steps_taken >= self._paused_at + cfg.halt_pause_steps):
-            eng.params.balance.impulseRecovery = self._impulse_on  # the halt's deceleration is over
-            self._paused_at = None
         want = not s.stopped
         if want and (not self.walking or request != self._last):
             eng.set_speed(*request)
@@ -244,7 +240,6 @@ class EngineStop:
         if want != self.walking:
             if want:
                 eng.params.balance.impulseRecovery = self._impulse_on
-                self._paused_at = None
             elif cfg.stop_mode == "slow":
                 k = min(1.0, cfg.slow_speed / max(math.hypot(request[0], request[1]), 1e-9))
                 eng.set_speed(request[0] * k, request[1] * k, request[2] * k)
