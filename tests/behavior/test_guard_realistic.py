@@ -35,7 +35,7 @@ def test_default_guard_quiet_on_an_undisturbed_realistic_walk_where_the_ideal_tu
     fell, _, stops, _ = _walk(GuardConfig(), push=False)
     assert not fell and stops == 0
     old = dataclasses.replace(GuardConfig(), capture_threshold_fwd=0.04, capture_threshold_back=0.04,  # both pitch ways
-                              capture_threshold_lat=0.03, rate_filter_time=0.02)
+                              capture_threshold_lat=0.03, rate_filter_time=0.02, back_above_speed=0.0)  # at any speed
     _, _, old_stops, _ = _walk(old, push=False)
     assert old_stops >= 1
 
