@@ -17,7 +17,7 @@ reached the floor the guard acted, stiffness lowered before the impact, head imp
 (MuJoCo contact force on the head sphere).
 
     nice .venv/bin/python benchmarks/sim_getup.py [--trials 10] [--seed 201] [--falls 3]
-        [--from front,back,left,right] [--split N] [--also-seed N] [--json]
+        [--from front,back,left,right] [--split N] [--also-seed N[,M...]] [--also-from SIDES] [--json]
 """
 
 from __future__ import annotations
@@ -33,8 +33,29 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 
 STARTS = ("front", "back", "left", "right")
+# every seed the get-up's figures were chosen or diagnosed on (docs/getup-world.md); a headline set must avoid them
+TUNING_SEEDS = "1-40, 101-129, 400-449, 500-549; diagnosed in 301-330: 301, 303, 307, 325, 327"
 GETUP_COLUMNS = ["laid down on", "trials", "successes", "median time [s]", "still so when the get-up began",
                  "needed a side roll (stood)", "needed a sitting recovery (stood)", "more than one attempt", "seeds"]
+
+
+def _seed_list(text: str) -> list[int]:
+    """argparse type: comma-separated first seeds (whole numbers in [1, 10**6])."""
+    one = cc.int_range(1, 10**6)
+    parts = [p.strip() for p in text.split(",") if p.strip()]
+    if not parts:
+        import argparse
+
+        raise argparse.ArgumentTypeError(f"expected comma-separated seeds, got {text!r}")
+    return [one(p) for p in parts]
+
+
+_seed_list.naokit_kind = "list"
+
+
+def _suffix(i: int) -> str:
+    """Table/JSON suffix of the i-th (0-based) --also-seed set: "", "2", "3", ..."""
+    return "" if i == 0 else str(i + 1)
 
 
 def options(ap) -> None:
@@ -43,10 +64,12 @@ def options(ap) -> None:
                     help="how the robot is laid down, a comma list (default: front,back,left,right)")
     ap.add_argument("--split", type=cc.int_range(0, 1000), default=0,
                     help="also count the first N seeds and the rest apart (table getup_split; default: 0 = off)")
-    ap.add_argument("--also-seed", dest="also_seed", type=cc.int_range(0, 10**6), default=0,
-                    help="also run the get-up trials on seeds N..N+trials-1, reported apart (tables getup_also and, "
-                         "with --split, getup_also_split), e.g. an earlier session's held-out set for continuity "
-                         "(default: 0 = off)")
+    ap.add_argument("--also-seed", dest="also_seed", type=_seed_list, default=[],
+                    help="also run the get-up trials on seeds N..N+trials-1 for each N of a comma list, each set "
+                         "reported apart (tables getup_also, getup_also2, ... and, with --split, getup_also_split, "
+                         "getup_also2_split, ...), e.g. earlier sessions' held-out sets for continuity (default: off)")
+    ap.add_argument("--also-from", dest="also_starts", type=cc.choice_list(*STARTS), default=None,
+                    help="how the robot is laid down in the --also-seed sets, a comma list (default: as --from)")
     ap.add_argument("--falls", type=cc.int_range(0, 100), default=3, help="pushed falls per direction (default: 3)")
     ap.add_argument("--realism", choices=("ideal", "realistic"), default="realistic",
                     help="realism profile of the simulated robot (default: realistic)")
@@ -59,19 +82,25 @@ def run(a, progress) -> dict:
     from naokit.executor import Job, executor_from_args, run_jobs
     from naokit.sim.getup import fall_job, trial_job
 
-    seeds = range(a.seed, a.seed + a.trials)
-    also = range(a.also_seed, a.also_seed + a.trials) if a.also_seed else range(0)
-    if set(seeds) & set(also):
-        from naokit.errors import InputError
+    from naokit.errors import InputError
 
-        raise InputError(f"--also-seed: seeds {a.also_seed}..{a.also_seed + a.trials - 1} overlap the main set "
-                         f"{a.seed}..{a.seed + a.trials - 1}")
+    seeds = range(a.seed, a.seed + a.trials)
+    also_starts = a.also_starts or a.starts
+    taken = set(seeds)
+    for first in a.also_seed:
+        also = set(range(first, first + a.trials))
+        if taken & also:
+            raise InputError(f"--also-seed: seeds {first}..{first + a.trials - 1} overlap another set "
+                             f"(the main set is {a.seed}..{a.seed + a.trials - 1})")
+        taken |= also
     dirs = ("front", "back", "left", "right")
-    jobs = [Job(f"getup-{side}-{s}", trial_job, (side, s, a.realism), seed=s) for side in a.starts
-            for s in list(seeds) + list(also)]
+    jobs = [Job(f"getup-{side}-{s}", trial_job, (side, s, a.realism), seed=s) for side in a.starts for s in seeds]
+    jobs += [Job(f"getup-{side}-{s}", trial_job, (side, s, a.realism), seed=s) for first in a.also_seed
+             for side in also_starts for s in range(first, first + a.trials)]
     jobs += [Job(f"fall-{d}-{int(g)}-{a.seed + k}", fall_job, (d, g, a.seed + k, a.realism), seed=a.seed + k)
              for d in dirs for g in (False, True) for k in range(a.falls)]
-    progress(f"{len(jobs)} jobs: get-up from {', '.join(a.starts)} ({a.trials} trials each), "
+    progress(f"{len(jobs)} jobs: get-up from {', '.join(a.starts)} ({a.trials} trials each"
+             + (f"; also {', '.join(also_starts)} on {len(a.also_seed)} more seed set(s)" if a.also_seed else "") + "), "
              f"{a.falls} pushed falls per direction without/with the guard ...")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
@@ -83,8 +112,8 @@ def run(a, progress) -> dict:
         raise NaokitError(f"{len(sweep.failures)} trial(s) failed, first: {sweep.failures[0]['key']}: "
                           f"{sweep.failures[0]['error']}")
     out = dict(zip([j.key for j in jobs], sweep.results, strict=True))
-    getups, rows, split_rows = _getup_tables(a, out, a.seed)
-    also_json, also_rows, also_split = _getup_tables(a, out, a.also_seed) if a.also_seed else ({}, [], [])
+    getups, rows, split_rows = _getup_tables(a, out, a.seed, a.starts)
+    also = [(first, _suffix(i), *_getup_tables(a, out, first, also_starts)) for i, first in enumerate(a.also_seed)]
     falls, frows = [], []
     for direction in dirs:
         bare = [out[f"fall-{direction}-0-{a.seed + k}"] for k in range(a.falls)]
@@ -99,26 +128,29 @@ def run(a, progress) -> dict:
                       round(statistics.median(t["head_peak_force_n"] for t in bare), 1),
                       round(statistics.median(t["head_peak_force_n"] for t in safe), 1)])
     seeds = f"get-up {a.seed}..{a.seed + a.trials - 1}; falls {a.seed}..{a.seed + max(a.falls, 1) - 1}"
-    also_tables = []
-    if a.also_seed:
-        lo, hi = a.also_seed, a.also_seed + a.trials - 1
-        seeds += f"; get-up also on {lo}..{hi} (tables getup_also, getup_also_split)"
-        also_tables.append({"name": "getup_also", "title": f"Get-up in MuJoCo ({a.realism} profile, held-out seeds {lo}..{hi})",
+    also_tables, also_out = [], {}
+    for lo, suf, also_json, also_rows, also_split in also:
+        hi = lo + a.trials - 1
+        seeds += f"; get-up also on {lo}..{hi} (tables getup_also{suf}, getup_also{suf}_split)"
+        also_tables.append({"name": f"getup_also{suf}",
+                            "title": f"Get-up in MuJoCo ({a.realism} profile, earlier held-out seeds {lo}..{hi})",
                             "columns": GETUP_COLUMNS, "rows": also_rows})
         if also_split:
-            also_tables.append({"name": "getup_also_split",
-                                "title": f"Get-up successes by seed block ({a.realism} profile, held-out seeds {lo}..{hi})",
+            also_tables.append({"name": f"getup_also{suf}_split",
+                                "title": f"Get-up successes by seed block ({a.realism} profile, earlier held-out seeds {lo}..{hi})",
                                 "columns": ["laid down on", f"seeds {lo}..{lo + a.split - 1}", f"seeds {lo + a.split}..{hi}",
                                             f"all {a.trials}"], "rows": also_split})
+        also_out[f"getup_also{suf}"] = also_json
+        also_out[f"target_met_also{suf}"] = all(also_json[k]["successes"] >= 0.9 * also_json[k]["trials"]
+                                                for k in ("front", "back") if k in also_json)
     return {
         "realism": a.realism, "seeds": seeds, "scene_set": "lying front/back/left/right on the hsl2026-small field; pushed falls",
         "target": ">= 9/10 from the front and from the back",
+        "tuning_seeds": TUNING_SEEDS,
         "target_met": all(getups[k]["successes"] >= 0.9 * getups[k]["trials"] for k in ("front", "back") if k in getups)
         if any(k in getups for k in ("front", "back")) else None,
         "getup": getups, "falls": falls, "executor": sweep.executor,
-        **({"getup_also": also_json, "target_met_also": all(also_json[k]["successes"] >= 0.9 * also_json[k]["trials"]
-                                                            for k in ("front", "back") if k in also_json)}
-           if a.also_seed else {}),
+        **also_out,
         "tables": [
             {"name": "getup", "title": f"Get-up in MuJoCo ({a.realism} profile, held-out seeds {a.seed}..{a.seed + a.trials - 1})",
              "columns": GETUP_COLUMNS, "rows": rows},
@@ -133,13 +165,14 @@ def run(a, progress) -> dict:
     }
 
 
-def _getup_tables(a, out: dict, first: int) -> tuple[dict, list, list]:
-    """The get-up results of seeds first..first+trials-1: JSON per start, the getup table's rows, the split rows."""
+def _getup_tables(a, out: dict, first: int, starts) -> tuple[dict, list, list]:
+    """The get-up results of seeds first..first+trials-1 from `starts`: JSON per start, the getup table's rows,
+    the split rows."""
     from naokit.sim.getup import GetupTrial, summarize
 
     seeds = range(first, first + a.trials)
     rows, getups = [], {}
-    for side in a.starts:
+    for side in starts:
         r = summarize(side, [GetupTrial(**out[f"getup-{side}-{s}"]) for s in seeds], first, a.realism)
         getups[side] = r.to_json()
         med = r.median_time_s
@@ -154,7 +187,7 @@ def _getup_tables(a, out: dict, first: int) -> tuple[dict, list, list]:
     split_rows = []
     if 0 < a.split < a.trials:
         blocks = ((first, first + a.split - 1), (first + a.split, first + a.trials - 1), (first, first + a.trials - 1))
-        for side in a.starts:
+        for side in starts:
             runs = getups[side]["runs"]
             split_rows.append([side] + [f"{sum(t['success'] for t in runs if lo <= t['seed'] <= hi)}/{hi - lo + 1}"
                                         for lo, hi in blocks])

@@ -10,8 +10,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from naokit.motion.getup import GetUp, getup_frames
+from naokit.motion.getup import TIPS, GetUp, getup_frames
 from naokit.motion.keyframes import KeyFrame, KeyframePlayer, imu_tilt, pose, stiffness
+from naokit.robot.port import JOINT_INDEX
 from naokit.sim import Faults, SimRobot
 from naokit.sim.getup import lay_down, run_trial
 from naokit.sim.realism import Realism
@@ -167,7 +168,51 @@ def test_back_getup_on_a_tuning_seed_tips_without_rolling_over_and_stands_on_bot
 
     t = run_trial("back", 408, Realism("realistic"), on_cycle=watch)
     assert t.success and t.detected == "back" and t.attempts == 1
-    assert seen["tip_s"] is not None and seen["tip_s"] < 0.95  # went on before the frame's 1.0 s
+    assert seen["tip_s"] is not None and seen["tip_s"] < TIPS[0][0] - 0.05  # went on before the frame's duration
     assert seen["max_tilt"] < 110.0  # never head down over the shoulders
+    assert math.degrees(imu_tilt(seen["imu"])) < 15.0
+    assert float(np.sum(seen["fsr"].left)) > 10.0 and float(np.sum(seen["fsr"].right)) > 10.0
+
+
+def _tip(frames) -> KeyFrame:
+    return next(f for f in frames if f.name == "tip forwards")
+
+
+def test_each_back_attempt_plays_the_next_tip_and_the_sitting_recovery_the_following_one():
+    """Back attempt k tips with TIPS[k % 3] (duration, knee of the tip posture); a robot that sits after a
+    failed tip (here: upright, MuJoCo's true torso vertical, the soles unloaded) gets the next attempt's tip,
+    not the one that has just failed."""
+    knee = JOINT_INDEX["LKneePitch"]
+    for k in range(4):
+        tip = _tip(getup_frames("back", k))
+        assert tip.duration == pytest.approx(TIPS[k % 3][0])
+        assert math.degrees(tip.angles[knee]) == pytest.approx(TIPS[k % 3][1])
+        assert [f.name for f in getup_frames("sitting", k)][0] == "sit"
+        assert _tip(getup_frames("sitting", k)).duration == pytest.approx(TIPS[k % 3][0])
+    assert len({t for t in TIPS}) == len(TIPS)  # three different tips
+    r = SimRobot(faults=Faults.none(), seed=6, realism=Realism("ideal"))
+    r.place(0.0, 0.0, 0.0, "walkingStand")
+    getup = GetUp(r, side="back")  # the first attempt, tip 0
+    assert getup.attempts == 1 and _tip(getup.player.frames).duration == pytest.approx(TIPS[0][0])
+    getup.attempts = 2  # two attempts spent: the sitting recovery plays the third tip
+    assert getup._dispatch("sitting") and getup.side == "sitting" and getup.sit_ups == 1
+    lo, hi = r._desc.limits()
+    assert np.allclose(_tip(getup.player.frames).angles, np.clip(_tip(getup_frames("back", 2)).angles, lo, hi))
+    assert not np.allclose(_tip(getup.player.frames).angles, np.clip(_tip(getup_frames("back", 1)).angles, lo, hi))
+
+
+@pytest.mark.slow
+def test_back_getup_on_a_tuning_seed_that_stalled_in_a_seated_fold_now_stands():
+    """Tuning seed 423 (realistic) ended every back attempt on its back with the 1 s tip: the pelvis stayed on
+    the floor, the torso stopped at about 50 deg in a seated forward fold and the legs' return levered it back up.
+    With the first attempt's faster tip (TIPS[0]) it rolls onto its front at once and stands: torso upright by
+    the IMU and both soles loaded (FSRs from MuJoCo's sole contacts)."""
+    seen = {}
+
+    def watch(robot, getup: GetUp):
+        seen["imu"], seen["fsr"] = robot.imu(), robot.fsr()
+
+    t = run_trial("back", 423, Realism("realistic"), on_cycle=watch)
+    assert t.success and t.detected == "back" and t.attempts == 1 and t.motions == ["back", "front"]
     assert math.degrees(imu_tilt(seen["imu"])) < 15.0
     assert float(np.sum(seen["fsr"].left)) > 10.0 and float(np.sum(seen["fsr"].right)) > 10.0

@@ -176,7 +176,12 @@ def _front(variant: int = 0) -> list[KeyFrame]:
 LIE = (0.6, 30.0, 20.0, -23.0, -65.0, 45.0, 0.0, 0.0, 0.0, 0.8, 0.3, 0.5, 0.3)
 
 
-def _back() -> list[KeyFrame]:
+# the tip forwards over the frog legs, per attempt: (duration [s], knee [deg] of the tip posture); attempt k plays
+# TIPS[k % 3] (the sitting recovery the next attempt's)
+TIPS = ((0.7, 0.0), (1.0, 30.0), (1.0, 0.0))
+
+
+def _back(variant: int = 0) -> list[KeyFrame]:
     """From the back: sit up on the arms behind the body, then tip forwards over frog-spread
     legs onto the front (the front get-up follows, see `GetUp`). The arms cannot sit the robot
     up alone (shoulder pitch 1.33 N m) and hip flexion alone lifts the lighter legs: the hips
@@ -184,6 +189,7 @@ def _back() -> list[KeyFrame]:
     s = stiffness(1.0, 1.0)
     soft_legs = stiffness(0.94, 1.0)  # the hips must not lift the legs while the arms push
     tucked = (119, 8.48, -22.46, -88, 0, 0)
+    tip_s, tip_knee = TIPS[variant % len(TIPS)]
     # figures from random searches (see docs/getup-world.md); the motion is sensitive to them
     return [
         KeyFrame(0.4, pose((0, 29), tucked, (0, 0, 27, 90, 0, 0)), s, "bridge"),
@@ -192,7 +198,7 @@ def _back() -> list[KeyFrame]:
         KeyFrame(0.47, pose((0, 29), (119, 8, 90, -2, 0, 0), (0, 0, -85.09, 0, -60, 0)), soft_legs, "sit"),
         KeyFrame(0.35, pose((0, 29), (-51.83, 2.17, 90, -2, 0, 0), (-65, 19.98, -78.68, 80.42, -9.49, 40.66)), s,
                  "frog legs"),
-        KeyFrame(1.0, pose((0, -6.18), (-60, -15, 90, -23.59, 0, 0), (-65, 45, -83.75, 0, -67.85, -2.72)), s,
+        KeyFrame(tip_s, pose((0, -6.18), (-60, -15, 90, -23.59, 0, 0), (-65, 45, -83.75, tip_knee, -67.85, -2.72)), s,
                  "tip forwards", pitch_above=math.radians(65.0), max_hold=1.0, end_below=ROLLED_TILT if TIP_GATE_ENDS else None,
                  advance_above=TIP_ADVANCE),
         # legs back first, keeping them spread, arms relaxed (pressed overhead they would lever the body back over)
@@ -203,10 +209,10 @@ def _back() -> list[KeyFrame]:
     ]
 
 
-def _sitting() -> list[KeyFrame]:
+def _sitting(variant: int = 0) -> list[KeyFrame]:
     """From sitting on the floor (a tip forwards that did not come, a lying down that rocked the robot
     back up): the back motion from its sitting posture on - hands behind the hips, frog legs, the tip."""
-    frames = _back()
+    frames = _back(variant)
     return frames[[f.name for f in frames].index("sit"):]
 
 
@@ -242,11 +248,11 @@ def getup_frames(side: str, variant: int = 0) -> list[KeyFrame]:
     if side == "front":
         return _front(variant)
     if side == "back":
-        return _back()
+        return _back(variant)
     if side in ("left", "right"):
         return _side(side, variant)
     if side == "sitting":
-        return _sitting()
+        return _sitting(variant)
     raise ValueError(f"side: expected front, back, left, right or sitting, got {side!r}")
 
 
@@ -313,7 +319,7 @@ class GetUp:
         self.recoveries += 1
         if state == "sitting":
             self.sit_ups += 1
-            self._play(state, 0)
+            self._play(state, self.attempts)
         else:
             self.side_rolls += 1
             self._play(state, self.side_rolls - 1)
