@@ -79,10 +79,9 @@ def options(ap) -> None:
 
 
 def run(a, progress) -> dict:
+    from naokit.errors import InputError
     from naokit.executor import Job, executor_from_args, run_jobs
     from naokit.sim.getup import fall_job, trial_job
-
-    from naokit.errors import InputError
 
     seeds = range(a.seed, a.seed + a.trials)
     also_starts = a.also_starts or a.starts
