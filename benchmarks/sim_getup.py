@@ -8,8 +8,7 @@ Success = torso upright (< 25 deg) above 0.27 m within 15 s, then standing for 2
 get-up counts: recoveries from a side or from sitting and retries included). On a side the NAO is
 unstable: a robot laid on its side may roll onto its back or front while it settles (the table
 says how many still lay so when the get-up began) - the target (>= 9/10) is for front and back.
-The key frames were tuned on seeds 1-30, 101-120 (the rock-back variants on 101-114, the back
-motion on 1-12); the default seeds 201.. are held out.
+The seeds tuned on or looked at are `TUNING_SEEDS` (also in the JSON); a headline set must avoid them.
 
 Safe fall: a standing robot pushed over (25 N for 0.3 s, +-15 deg around each direction),
 without and with the fall guard (naokit.motion.fall): fall counted, how long before the torso
@@ -34,9 +33,11 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 STARTS = ("front", "back", "left", "right")
 # every seed the get-up's figures were chosen or diagnosed on (docs/getup-world.md); a headline set must avoid them
-TUNING_SEEDS = "1-40, 101-129, 400-449, 500-549; diagnosed in 301-330: 301, 303, 307, 325, 327"
+TUNING_SEEDS = ("1-40, 101-129, 400-449, 500-549; diagnosed in 301-330: 301, 303, 307, 325, 327; 701-730 looked at "
+                "(the failures of its first run: 717, 720, 728); 601-602 seen in a smoke run of the bench")
 GETUP_COLUMNS = ["laid down on", "trials", "successes", "median time [s]", "still so when the get-up began",
-                 "needed a side roll (stood)", "needed a sitting recovery (stood)", "more than one attempt", "seeds"]
+                 "needed a side roll (stood)", "needed a sitting recovery (stood)", "fell again after standing (stood)",
+                 "more than one attempt", "seeds"]
 
 
 def _seed_list(text: str) -> list[int]:
@@ -178,10 +179,12 @@ def _getup_tables(a, out: dict, first: int, starts) -> tuple[dict, list, list]:
         # hard cases apart: trials that needed a recovery from a side or from sitting, and how many of those stood
         rolled = [t for t in r.runs if t.side_rolls]
         sat = [t for t in r.runs if t.sit_ups]
+        fell = [t for t in r.runs if t.relapses]
         rows.append([side, r.trials, r.successes, "-" if med is None else med,
                      sum(1 for t in r.runs if t.detected == side),
                      f"{len(rolled)} ({sum(t.success for t in rolled)} stood)",
                      f"{len(sat)} ({sum(t.success for t in sat)} stood)",
+                     f"{len(fell)} ({sum(t.success for t in fell)} stood)",
                      sum(1 for t in r.runs if t.attempts > 1), f"{first}..{first + a.trials - 1}"])
     split_rows = []
     if 0 < a.split < a.trials:

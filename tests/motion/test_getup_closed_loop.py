@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from naokit.motion.getup import ROCK_BACK, GetUp, getup_frames
+from naokit.motion.getup import ROCK_BACK, STAND_CONFIRM_S, GetUp, getup_frames
 from naokit.motion.keyframes import KeyFrame, KeyframePlayer, imu_tilt
 from naokit.robot.postures import posture
 from naokit.sim import Faults, SimRobot
@@ -85,7 +85,7 @@ def test_an_aborted_attempt_falls_safely_and_the_next_one_stands():
         seen["aborts"] = max(seen["aborts"], getup.aborts)
         seen["attempts"] = max(seen["attempts"], getup.attempts)
 
-    t = run_trial("front", 109, Realism("realistic"), on_cycle=watch)  # a tuning seed: the first rock backs fail
+    t = run_trial("front", 115, Realism("realistic"), on_cycle=watch)  # a tuning seed: the first rock back fails
     assert seen["aborts"] >= 1 and seen["attempts"] >= 2
     assert t.success
 
@@ -96,3 +96,64 @@ def test_front_getup_on_tuning_seeds():
 
     r = run_getup("front", 10, seed=101, realism=Realism("realistic"))
     assert r.successes >= 8
+
+
+def _standing_getup(seed: int):
+    """A robot standing in walkingStand whose (one-frame) get-up motion has just been played: the engine is
+    in the stand confirmation."""
+    r = SimRobot(faults=Faults.from_seed(seed), seed=seed, pose=(-2.0, 0.0, 0.0), realism=Realism("ideal"))
+    stand = posture("walkingStand")
+    r.command(stand.angles, stand.stiffness)
+    r.step(50)
+    getup = GetUp(r, side="front")
+    getup.player = KeyframePlayer(r, [KeyFrame(0.05, stand.angles, stand.stiffness, "stand")])
+    return r, getup
+
+
+@pytest.mark.parametrize("pushed", [False, True])
+def test_the_get_up_is_over_only_after_standing_for_the_confirmation_and_goes_on_after_a_late_fall(pushed):
+    """After a motion has ended on the feet the engine holds the stand for STAND_CONFIRM_S before it is over.
+    A robot pushed over meanwhile (25 N forwards for 0.3 s: MuJoCo's true torso ends lying) is not left lying:
+    the relapse is counted, the safe fall takes over and the get-up goes on from the front with its next
+    attempt."""
+    r, getup = _standing_getup(4)
+    cycles, pushed_at = 0, None
+    while getup.cycle() and cycles < int(round(12.0 / r.dt)):
+        if pushed and pushed_at is None and getup.confirm_t is not None and getup.confirm_t > 0.3:
+            r.push((25.0, 0.0, 0.0), 0.3)
+            pushed_at = cycles
+        r.step()
+        cycles += 1
+        if pushed and getup.attempts > 1:
+            break
+    if not pushed:
+        assert getup.done and getup.relapses == 0 and getup.attempts == 1
+        assert cycles * r.dt == pytest.approx(0.05 + STAND_CONFIRM_S, abs=0.03)
+        assert math.degrees(r.torso_tilt()) < 15.0
+    else:
+        assert pushed_at is not None and getup.relapses == 1
+        assert math.degrees(r.torso_tilt()) > 60.0 or getup.attempts > 1  # it really fell
+        assert getup.attempts == 2 and getup.side == "front" and not getup.done  # the next front attempt plays
+
+
+@pytest.mark.slow
+def test_a_robot_pushed_over_right_after_its_get_up_gets_up_again():
+    """A front get-up on tuning seed 1 (realistic); 0.3 s into its stand confirmation the robot is pushed over
+    forwards (25 N for 0.3 s). The trial still ends standing - torso upright by the IMU, both soles loaded -
+    after a relapse and a second front motion (not every robot manages that second one in time: on tuning seeds
+    2 and 3 the next two front attempts fail)."""
+    seen = {"pushed": False}
+
+    def watch(robot, getup: GetUp):
+        if not seen["pushed"] and getup.confirm_t is not None and getup.confirm_t > 0.3:
+            fwd = robot.true_pose_torso_to_world()[:3, 0]  # the torso's forward axis in the world
+            fwd = fwd[:2] / np.linalg.norm(fwd[:2])
+            robot.push((25.0 * fwd[0], 25.0 * fwd[1], 0.0), 0.3)
+            seen["pushed"] = True
+        seen["imu"], seen["fsr"], seen["relapses"] = robot.imu(), robot.fsr(), getup.relapses
+
+    t = run_trial("front", 1, Realism("realistic"), on_cycle=watch)
+    assert seen["pushed"] and seen["relapses"] == 1 and t.relapses == 1
+    assert t.success and len(t.motions) >= 2
+    assert math.degrees(imu_tilt(seen["imu"])) < 15.0
+    assert float(np.sum(seen["fsr"].left)) > 10.0 and float(np.sum(seen["fsr"].right)) > 10.0

@@ -20,6 +20,10 @@ tip onto the front is gated on the IMU pitch (`pitch_above`; `end_below`: a tip 
 ends the motion), and lying down after it ends the motion when the torso rocks back up
 (`stop_below`, `RISING_PITCH`).
 
+Each back attempt tips with the next of `TIPS` (the sitting recovery with the next attempt's). A motion that ends on
+the feet is over only after the robot has stood for `STAND_CONFIRM_S`; a robot that falls again meanwhile falls
+safely and the get-up goes on (`relapses`).
+
 Every lying state (`GetUp`): after a motion (ended, failed or aborted) the robot settles and the
 engine reads the state again - front, back, left or right side (`lying_pose`, IMU), sitting
 (upright but the feet unloaded, `on_feet`, FSRs) or on its feet - and plays the motion for it:
@@ -31,7 +35,7 @@ after a back motion that rolled the robot onto its front plays the first.
 `lying_side(imu) -> "front" | "back" | None` (pitch only), `lying_pose(imu) -> front | back | left |
 right | None`; `getup_frames(state, variant=0) -> list[KeyFrame]`; `GetUp(robot)` (`cycle()` True
 while it runs, `read_state()`, `side`, `first_side`, `history`, `player`, `attempts`, `aborts`,
-`rolls`, `side_rolls`, `sit_ups`, `done`).
+`rolls`, `side_rolls`, `sit_ups`, `relapses`, `confirm_t`, `done`).
 """
 
 from __future__ import annotations
@@ -66,6 +70,10 @@ TIP_ADVANCE = math.radians(45.0)
 # lying down after the tip: a torso that rocks back up (IMU pitch below this) ends the back motion - the
 # sitting recovery then catches it with the hands behind the hips and tips it again
 RISING_PITCH = math.radians(20.0)
+# a get-up is over once the robot has stood on its feet (tilt below LYING_TILT) for this long after the motion; a robot
+# that falls again meanwhile (a squat or stand that tips over late) falls safely and the get-up goes on from where it
+# lies, within the same budgets (0 = over the moment the motion ends on the feet, the previous behaviour)
+STAND_CONFIRM_S = 2.0
 # the soles carry the body: a standing NAO (5.3 kg) loads its FSRs with about 50 N, sitting on the floor
 # with the legs out the feet carry only a part of the legs' weight
 FEET_LOADED_N = 25.0
@@ -177,7 +185,10 @@ LIE = (0.6, 30.0, 20.0, -23.0, -65.0, 45.0, 0.0, 0.0, 0.0, 0.8, 0.3, 0.5, 0.3)
 
 
 # the tip forwards over the frog legs, per attempt: (duration [s], knee [deg] of the tip posture); attempt k plays
-# TIPS[k % 3] (the sitting recovery the next attempt's)
+# TIPS[k % 3] (the sitting recovery the next attempt's). With the 1 s tip alone robots stalled in a seated forward
+# fold (pelvis on the floor, torso stopped at ~50 deg) and the lying down levered them back up onto their backs; the
+# faster throw carries the pelvis over the feet. Tuning seeds 1-40, 101-129, 400-449 (back, realistic): 116/119
+# stood, 112/119 with the 1 s tip alone, 109/119 with the knees at 30 deg alone (docs/getup-world.md)
 TIPS = ((0.7, 0.0), (1.0, 30.0), (1.0, 0.0))
 
 
@@ -287,6 +298,8 @@ class GetUp:
         self.side_rolls = 0
         self.sit_ups = 0
         self.finished = False  # the last motion has ended (standing, or both budgets spent)
+        self.confirm_t: float | None = None  # on its feet after a motion: how long it has stood [s]
+        self.relapses = 0  # falls while standing after a motion (before STAND_CONFIRM_S was over)
         self.first_side = side or self.read_state()
         if self.first_side is not None and not self._dispatch(self.first_side):
             self.finished = True
@@ -366,6 +379,19 @@ class GetUp:
                 return True
             self.settle_t = None
             return self._next()
+        if self.confirm_t is not None:  # on its feet: hold the stand until it has stood for STAND_CONFIRM_S
+            self.player.cycle()
+            if imu_tilt(self.robot.imu()) > LYING_TILT:  # fallen again: safe fall, then go on from where it lies
+                self.confirm_t = None
+                self.relapses += 1
+                self.falling, self.falling_t = FallGuard(self.robot), 0.0
+                self.falling.cycle()
+                return True
+            self.confirm_t += self.robot.dt
+            if self.confirm_t >= STAND_CONFIRM_S:
+                self.finished = True
+                return False
+            return True
         if self.player.cycle():
             return True
         if self.player.aborted:
@@ -373,9 +399,12 @@ class GetUp:
             self.falling, self.falling_t = FallGuard(self.robot), 0.0
             self.falling.cycle()
             return True
-        if self.read_state() is None:  # on its feet: the get-up is over
-            self.finished = True
-            return False
+        if self.read_state() is None:  # on its feet: the get-up is over once it has stood for STAND_CONFIRM_S
+            if STAND_CONFIRM_S <= 0:
+                self.finished = True
+                return False
+            self.confirm_t = 0.0
+            return True
         self.settle_t, self._still = 0.0, 0.0  # still down: settle, then go on from where it lies
         return True
 

@@ -81,6 +81,7 @@ class GetupTrial:
     side_rolls: int = 0  # recoveries from lying on a side (roll onto the front)
     sit_ups: int = 0  # recoveries from sitting (the tip forwards again)
     aborts: int = 0  # motions aborted by an abort gate (then a safe fall)
+    relapses: int = 0  # falls while standing after a motion (then a safe fall and the get-up goes on)
     motions: list[str] = field(default_factory=list)  # the motions played, in order
 
 
@@ -190,7 +191,8 @@ def run_trial(side: str, seed: int, realism: Realism | None = None, on_cycle=Non
     ok = up_at is not None and held >= hold_n
     return GetupTrial(seed, ok, round(up_at, 3) if ok else None, round(math.degrees(yaw), 1),
                       round(math.degrees(robot.torso_tilt()), 2), round(float(robot.true_pose_torso_to_world()[2, 3]), 4),
-                      getup.first_side, getup.attempts, getup.side_rolls, getup.sit_ups, getup.aborts, list(getup.history))
+                      getup.first_side, getup.attempts, getup.side_rolls, getup.sit_ups, getup.aborts, getup.relapses,
+                      list(getup.history))
 
 
 def check_start(side: str, trials: int) -> None:
