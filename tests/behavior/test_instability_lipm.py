@@ -131,7 +131,8 @@ def test_nan_imu_stops_safely_and_a_nan_gyro_falls_back_to_the_angles():
 
 
 @pytest.mark.parametrize("bad", [dict(mode="psychic"), dict(stop_mode="teleport"), dict(capture_threshold_back=0.0),
-                                 dict(com_height=math.nan), dict(stop_mode="slow", slow_speed=-0.1)])
+                                 dict(com_height=math.nan), dict(stop_mode="slow", slow_speed=-0.1),
+                                 dict(back_above_speed=math.nan), dict(pause_max_speed=math.inf)])
 def test_bad_guard_config_is_one_input_error(bad):
     with pytest.raises(InputError):
         InstabilityGuard(GuardConfig(**bad))
@@ -143,7 +144,8 @@ def test_guard_bench_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     cfg = tmp_path / "b.toml"
     cfg.write_text('[guard]\nstop_mode = "teleport"\n')
     for argv in (["--levels", "20@300,fast"], ["--levels", "20@300", "--headline", "30@300"],
-                 ["--levels", "20@300,20@300"], ["--config", str(cfg)], ["--free-speeds", "300,nan"]):
+                 ["--levels", "20@300,20@300"], ["--config", str(cfg)], ["--free-speeds", "300,nan"],
+                 ["--also-seed", "1"], ["--seed", "8", "--also-seed", "1", "--also-seed", "1"]):
         assert main(["behavior", "guard-bench", "--trials", "1", "--free-trials", "0", *argv]) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "Traceback" not in err, err

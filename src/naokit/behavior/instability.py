@@ -70,6 +70,8 @@ class InstabilityGuard:
                 math.isfinite(v) and v > 0 for v in (c.com_height, c.capture_threshold_lat, c.capture_threshold_fwd,
                                                      c.capture_threshold_back)):
             raise InputError("guard: com_height and the capture thresholds must be positive")
+        if not all(math.isfinite(v) for v in (c.back_above_speed, c.pause_max_speed)):
+            raise InputError("guard: back_above_speed and pause_max_speed must be finite speeds [m/s]")
         if c.stop_mode == "slow" and not (math.isfinite(c.slow_speed) and c.slow_speed >= 0):
             raise InputError("guard.slow_speed must be a non-negative speed [m/s]")
         self.buf_x: deque[float] = deque(maxlen=self.cfg.buffer_length)
