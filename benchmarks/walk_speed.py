@@ -8,8 +8,9 @@ across the hsl2026-small field (touchline to touchline, 6 m) on 10 seeds.
 
 Seeds are held out from the speed experiments that chose the defaults (robot seeds 201-204,
 301-308, 2000-2009): the falls runs use robot seeds 1000 x seed + i (i = 0..runs-1), the
-Fastest Walk runs B x seed + i for each first seed B of `--fastest-seeds` (default 5000; the
-fresh held-out set of 2026-12-17 is 7000; 6000-6009 were tuning seeds). The runs are executor jobs (`--workers`, `--ray`). Scene:
+Fastest Walk runs B x seed + i for each first seed B of `--fastest-seeds` (default 5000; 6000-6009
+and 7000-7009 are tuning seeds - 7000-7009 was held out until seed 7005's fall was traced, its row
+says "(tuning seeds)"; 8000-8009 is the fresh held-out set of the swing timing). The runs are executor jobs (`--workers`, `--ray`). Scene:
 the request walks start at `naokit.walk.run.CLEAR_LANE_START` (-5, 3), clear of the goal posts;
 the Fastest Walk crosses the field at x = -2 m. Takes ~25 min of CPU with the defaults: run it
 with nice.
@@ -34,9 +35,13 @@ def _fastest_job(seed: int, speed: float | None) -> dict:
     return fastest_walk(seed=seed, speed=speed).to_json()
 
 
+TUNING_BASES = (6000, 7000)  # Fastest Walk seed sets looked at while tuning (7000-7009: seed 7005's fall)
+
+
 def _fastest_row(fw: list[dict], first: int) -> list:
     times = [r["time_s"] for r in fw if r["finished"]]
-    return [f"hsl2026-small, seeds {first}-{first + len(fw) - 1}", round(fw[0]["requested_mm_s"]), len(fw),
+    tag = " (tuning seeds)" if first in TUNING_BASES else ""
+    return [f"hsl2026-small, seeds {first}-{first + len(fw) - 1}{tag}", round(fw[0]["requested_mm_s"]), len(fw),
             sum(r["fell"] for r in fw), sum(r["finished"] for r in fw),
             round(statistics.median(times), 2) if times else None, round(max(times), 2) if times else None,
             round(fw[0]["distance_m"] / statistics.median(times) * 1000.0) if times else None,
@@ -62,7 +67,7 @@ def run(runs: int, seconds: float, fastest_runs: int, seed: int, progress=None, 
         "benchmark": "walk_speed",
         "seeds": {**({"falls": f"{1000 * seed}..{1000 * seed + runs - 1}"} if runs else {}),
                   "fastest": ", ".join(f"{f}..{f + fastest_runs - 1}" for f in firsts),
-                  "tuning (excluded)": "201-204, 301-308, 2000-2009, 3000-3019, 6000-6009"},
+                  "tuning (excluded)": "201-204, 301-308, 2000-2009, 3000-3019, 6000-6009, 7000-7009"},
         "scene_set": "straight request walks from (-5, 3) (clear of the goal posts) on the simulator field; "
                      "Fastest Walk across hsl2026-small at x = -2 m",
         "falls": falls, "fastest": fw,

@@ -7,31 +7,31 @@ or a real-robot adapter) in its fixed control cycle `robot.dt`:
    walk (`fallen`), the legs are made soft and nothing else is commanded;
 2. odometry from the measured angles and the support foot, its rotation from the gyro
    (`naokit.walk.odometry`, `naokit.walk.odometry_gyro`);
-3. push recovery, two parts: (a) `balance.stepAdjustment`: the capture-point error of
-   the body, estimated from the IMU (tilt relative to its running mean plus the gyro rate,
-   as a rotation about the stance foot), moves the current swing foot's target if it is on
-   the side the body falls to, else the next step (clipped to feasibility); (b)
-   `balance.swingTiltCompensation`: the swing foot is placed from the *measured* torso
-   (the plan's torso rotated about the stance sole by the tilt deviation, clipped to
-   `maxTiltCompensation`), so a tipped robot still puts its foot on the floor where the
-   plan wants it instead of holding it in the air (20-25 N pushes); (c) optional (`balance.earlyTouchdownAccel`,
-   off): a backward torso acceleration early in a swing puts the swing foot down at once;
-   (d) `balance.impulseRecovery` (default on, `naokit.walk.push_recovery`): a push against the
-   walking direction (accelerometer, as a velocity change) enters the planned CoM state and
-   the walked speed, the swing foot goes down early and the next steps go to the capture point;
+3. push recovery: (a) `balance.stepAdjustment`: the capture-point error of the body, estimated
+   from the IMU (tilt relative to its running mean plus the gyro rate, as a rotation about the
+   stance foot), moves the current swing foot's target if it is on the side the body falls to,
+   else the next step (clipped to feasibility); (b) `balance.swingTiltCompensation`: the swing
+   foot is placed from the *measured* torso (the plan's torso rotated about the stance sole by
+   the tilt deviation, clipped to `maxTiltCompensation`), so a tipped robot still puts its foot
+   on the floor where the plan wants it (20-25 N pushes); (c) optional
+   (`balance.earlyTouchdownAccel`, off): a backward torso acceleration early in a swing puts the
+   swing foot down at once; (d) `balance.impulseRecovery` (default on, `naokit.walk.push_recovery`):
+   a push against the walking direction (accelerometer, as a velocity change) enters the planned
+   CoM state and the walked speed, the swing foot goes down early, the next steps go to the capture point;
 4. stride feedback (`gait.strideFeedback`, default on, `naokit.walk.stride_feedback`): at
    each step the forward stride gain follows the odometry's progress against the commanded one;
 5. the gait (`naokit.walk.gait`) gives the CoM, torso yaw and both sole poses in the plan
    frame; the torso is placed so the whole-body CoM (constant offset in the torso frame,
    from the nominal stance) is at the planned CoM at height `gait.comHeight`;
-6. analytic leg IK (`naokit.robot.ik.leg_ik`), the right leg with the left leg's
-   HipYawPitch (one motor drives both);
+6. analytic leg IK (`naokit.robot.ik.leg_ik`), the right leg with the left leg's HipYawPitch (one
+   motor drives both); the swing foot moves along its path no faster than its joints can
+   (`gait.swingSpeedLimit`, default on, `naokit.walk.swing_timing`);
 7. gyro feedback (`balance.gyroFeedback`, default on): a low-pass-filtered torso rate is
    added to the pitch and roll of the ankles on the floor (damps the pendulum rocking);
 8. `robot.command(targets, stiffness)` with `legJointHardness` on the leg joints.
 
-The engine does not step the robot; `run()` does (cycle, then `robot.step()`).
-Joint calibration is the robot's business: wrap the robot in `CalibratedRobot`.
+The engine does not step the robot; `run()` does (cycle, then `robot.step()`). Joint calibration
+is the robot's business: wrap the robot in `CalibratedRobot`.
 """
 
 from __future__ import annotations
@@ -55,6 +55,7 @@ from naokit.walk.odometry import Odometry, _rot_xy
 from naokit.walk.params import WalkParams
 from naokit.walk.push_recovery import ImpulseDetector, capture_step, omega
 from naokit.walk.stride_feedback import StrideFeedback
+from naokit.walk.swing_timing import SwingTiming
 
 FALL_TILT = math.radians(50.0)  # torso roll or pitch beyond this = fallen
 TILT_MEAN_TIME = 2.0  # [s] running mean of the torso tilt (step adjustment)
@@ -96,22 +97,19 @@ class WalkingEngine:
         self.dt = float(robot.dt)
         self.desc = desc or load_description()
         self.base = posture("walkingStand").angles.copy()  # arms and head
-        self.fallen = False
-        self.gait: Gait | None = None
+        self.fallen, self.gait = False, None  # gait: a Gait once started
         self.odometry = Odometry(desc=self.desc, dt=self.dt)
         self.compute_times: list[float] = []
         self._gyro = np.zeros(3)
         self._com_offset = np.array([0.0, 0.0, -0.05])
         self._last_support = LEFT
         self._q_cmd = self.base.copy()
-        self.adjustments = 0
-        self.capture_error = np.zeros(2)
+        self.adjustments, self.capture_error = 0, np.zeros(2)
         self._tilt_mean: np.ndarray | None = None
         self._acc_mean: np.ndarray | None = None
         self._acc_dev = np.zeros(2)
         self.touchdowns = 0  # early touch-downs (step timing, push recovery)
-        self._touchdown_step = -10
-        self._adjusted_step = -1
+        self._touchdown_step, self._adjusted_step = -10, -1
         b = self.params.balance
         self.impulse = ImpulseDetector(b.impulseAccel, b.impulseAccelEnd, min_dv=b.impulseMinDv)
         self._impulse_step = -10  # steps_taken at the last impulse recovery
@@ -123,8 +121,9 @@ class WalkingEngine:
         self._rel_prev = None
         self._delayed = 0.0  # lift-off delay in the current double support [s]
         self._delay_step = -1
-        self._stiffness = self._stiffness_vector()
-        self._lo, self._hi = self.desc.limits()
+        self._stiffness, (self._lo, self._hi) = self._stiffness_vector(), self.desc.limits()
+        lim = self.params.gait.swingSpeedLimit  # swing timing (naokit.walk.swing_timing), 0 = off
+        self.swing = SwingTiming(lim, self.desc.velocities(), self.dt) if lim > 0 else None
         self.nominal = self._nominal_stance()
 
     # ---- set-up ---------------------------------------------------------------------------
@@ -208,8 +207,7 @@ class WalkingEngine:
         self._acc_dev = np.zeros(2)
 
     def _measured_com_standing(self) -> np.ndarray:
-        """CoM (2,) in the plan frame from the measured joints, assuming the feet are where
-        the plan put them (midpoint at the origin)."""
+        """CoM (2,) in the plan frame from the measured joints, the feet where the plan put them."""
         q = np.asarray(self.robot.joint_angles(), dtype=float)
         imu = self.robot.imu()
         r = _rot_xy(imu.angle_x, imu.angle_y)
@@ -224,11 +222,12 @@ class WalkingEngine:
         return self.gait.set_speed(vx, vy, vtheta)
 
     def enqueue(self, steps: list[Footstep]) -> None:
-        """Walk externally planned footsteps (plan frame); infeasible ones raise `InfeasibleFootstep`."""
+        """Walk externally planned footsteps (the gait's command frame); infeasible ones raise
+        `InfeasibleFootstep`."""
         self._require_started()
         self.gait.enqueue(steps)
 
-    def stop(self) -> None:
+    def stop(self) -> None:  # with the deceleration ramp
         self.set_speed(0.0, 0.0, 0.0)
 
     def halt(self) -> None:
@@ -266,8 +265,7 @@ class WalkingEngine:
                 self.fallen = True
                 # hold where it lies, softly (protects the joints, as a NAO does when falling)
                 self.robot.command(np.clip(q_meas, self._lo, self._hi), np.full(len(JOINT_NAMES), 0.1))
-            dt_c = time.thread_time() - t0
-            return CycleInfo(g.t, "fallen", None, True, dt_c)
+            return CycleInfo(g.t, "fallen", None, True, time.thread_time() - t0)
         a = min(1.0, self.dt / max(p.balance.gyroFilterTime, 1e-6))
         self._gyro += a * (np.asarray(imu.gyro, dtype=float) - self._gyro)
 
@@ -292,7 +290,8 @@ class WalkingEngine:
         torso_for = None
         if p.balance.swingTiltCompensation and frame.support is not None and self._tilt_mean is not None:
             torso_for = {("right" if frame.support == LEFT else "left"): self._tilted_torso(torso, frame, imu)}
-        q = self._solve(torso, frame.feet, torso_for)
+        solve = self._solve if self.swing is None else lambda *a: self.swing.solve(self, *a)  # swing timing
+        q = solve(torso, frame.feet, torso_for)
         if p.balance.gyroFeedback:
             on_floor = [frame.support] if frame.support else [LEFT, RIGHT]
             for side in on_floor:

@@ -22,7 +22,10 @@ catches the floor while the swing leg lags its plan at the joints' velocity limi
 pitches forward over it within ~0.7 s). On the tuning seeds 6000-6009 4 of 10 crossings fell at
 400 mm/s before the stride feedback and 3 of the first 7 with it; at 350 mm/s 1 of 10 before
 it (the stride feedback now walks a 350 mm/s request at ~360 mm/s instead of ~380). The
-engine's `maxSpeedX` stays 400 mm/s; `--speed 400` is the faster, riskier variant.
+engine's `maxSpeedX` stays 400 mm/s; `--speed 400` is the faster, riskier variant. The two
+crossings that still fell at 350 mm/s (seed 7005, tuning seed 6001) were the same trip; the
+engine's swing timing (`naokit.walk.swing_timing`: the swing leg never commanded beyond its
+joints' velocity limits) removed it on the tuning seeds (docs/walk.md).
 """
 
 from __future__ import annotations

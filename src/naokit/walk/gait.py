@@ -588,6 +588,22 @@ class Gait:
         self.t += self.dt
         return self._frame(zmp_now)
 
+    def swing_pose(self, s: PlannedStep, frac: float) -> np.ndarray:
+        """The swing foot (x, y, z, yaw) of step `s` on its planned path at single-support
+        fraction `frac` (0..1); the path of a step without early touch-down or capture-step
+        redirect (`naokit.walk.swing_timing` moves along it at its own pace)."""
+        p = self.params
+        frac = min(1.0, max(0.0, float(frac)))
+        h = float(smoothstep5((frac - p.gait.swingStart) / max(1e-6, p.gait.swingEnd - p.gait.swingStart)))
+        dth = wrap(s.target.theta - s.start.theta)
+        # a target changed mid-swing blends in smoothly from where the foot was
+        g2 = float(smoothstep5((frac - s.shift_from) / max(1e-6, 1.0 - s.shift_from)))
+        tx, ty = s.target.x - s.shift[0], s.target.y - s.shift[1]
+        return np.array([s.start.x + h * (tx - s.start.x) + g2 * s.shift[0],
+                         s.start.y + h * (ty - s.start.y) + g2 * s.shift[1],
+                         p.gait.stepHeight * float(self._height(frac)),
+                         wrap(s.start.theta + h * dth)])
+
     def _frame(self, zmp_now: np.ndarray) -> GaitFrame:
         p = self.params
         feet3 = {s: np.array([f.x, f.y, 0.0, f.theta]) for s, f in self.feet.items()}
@@ -618,14 +634,7 @@ class Gait:
                     yl, yr = feet3[LEFT][3], feet3[RIGHT][3]
                     return GaitFrame(self.t, phase, support, self.controller.com, self.controller.com_vel,
                                      zmp_now, wrap(yr + wrap(yl - yr) / 2.0), feet3, frac)
-                # a target changed mid-swing blends in smoothly from where the foot was
-                g2 = float(smoothstep5((frac - s.shift_from) / max(1e-6, 1.0 - s.shift_from)))
-                tx, ty = s.target.x - s.shift[0], s.target.y - s.shift[1]
-                feet3[s.swing] = np.array([
-                    s.start.x + h * (tx - s.start.x) + g2 * s.shift[0],
-                    s.start.y + h * (ty - s.start.y) + g2 * s.shift[1],
-                    p.gait.stepHeight * float(self._height(frac)),
-                    wrap(s.start.theta + h * dth)])
+                feet3[s.swing] = self.swing_pose(s, frac)
             else:
                 phase = double_support(s.swing)
                 feet3[s.swing] = np.array([s.target.x, s.target.y, 0.0, s.target.theta])

@@ -77,6 +77,9 @@ class GaitParams:
     strideFeedbackSteps: int = 6  # steps per measurement window
     strideFeedbackGain: float = 0.5  # fraction of the measured ratio (log space) applied per window
     swingEnd: float = 1.0  # fraction of single support when it has arrived (servo lag overshoots otherwise)
+    # swing timing (naokit.walk.swing_timing): the swing leg's command uses at most this fraction of
+    # the URDF joint velocity, moving the foot along its planned path (later if need be); 0 = off
+    swingSpeedLimit: float = 1.0
     previewHorizon: float = 1.6  # [s]
     previewQe: float = 1.0  # weight of the ZMP error
     previewR: float = 1e-6  # weight of the jerk increment
@@ -211,6 +214,7 @@ def validate_params(p: WalkParams, where: str = "walk parameters") -> WalkParams
         ("gait.torsoPitch", p.gait.torsoPitch, -0.3, 0.5),
         ("gait.strideFeedbackSteps", p.gait.strideFeedbackSteps, 2, 40),
         ("gait.strideFeedbackGain", p.gait.strideFeedbackGain, 0.0, 1.0),
+        ("gait.swingSpeedLimit", p.gait.swingSpeedLimit, 0.0, 2.0),
         ("gait.previewHorizon", p.gait.previewHorizon, 0.3, 3.0),
         ("gait.startRampTime", p.gait.startRampTime, 0.05, 3.0),
         ("gait.queuedStrideGainX", p.gait.queuedStrideGainX, 0.5, 1.5),
