@@ -45,7 +45,10 @@ def keep_rows(out: dict, path: str) -> dict:
         out["rows"].append({**r, "kept_from": old.get("command") if first else r["kept_from"],
                             "kept_finished_at": old.get("finished_at") if first else r.get("kept_finished_at")})
         label = t[0] if str(t[0]).endswith("(earlier run)") else f"{t[0]} (earlier run)"
-        out["tables"][0]["rows"].append([label, *t[1:]])
+        rest = list(t[1:])
+        if len(rest) == len(out["tables"][0].get("columns", [None] * 7)) - 2:  # before the goal-post column
+            rest.insert(3, r.get("falls_at_goal_post"))
+        out["tables"][0]["rows"].append([label, *rest])
     return out
 
 

@@ -69,3 +69,18 @@ def test_walk_benchmark_scripts_refuse_bad_input_in_one_line(script, args):
     p = subprocess.run([sys.executable, str(path), *args, "--json"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2, (p.stdout, p.stderr)
     assert "Traceback" not in p.stderr + p.stdout
+
+
+def test_a_fall_at_a_goal_post_is_recognised_from_the_field_model():
+    """The falls benchmark counts falls at a goal post apart: the posts of the simulator's field
+    (its default field model, `naokit.field`), within 0.5 m of a post's centre."""
+    from naokit.field import load_field
+    from naokit.field.model import DEFAULT_FIELD
+    from naokit.walk.run import CLEAR_LANE_START, near_goal_post
+
+    f = load_field(DEFAULT_FIELD)
+    post = (f.length / 2 + f.goal_post_diameter / 2, f.goal_inner_width / 2 + f.goal_post_diameter / 2)
+    assert near_goal_post(*post) and near_goal_post(-post[0], -post[1] + 0.3)
+    assert near_goal_post(post[0] - 0.14, post[1] + 0.04)  # where tuning seed 3010 fell at 400 mm/s
+    assert not near_goal_post(0.0, 0.0) and not near_goal_post(*CLEAR_LANE_START[:2])
+    assert not near_goal_post(post[0], post[1] + 0.6)

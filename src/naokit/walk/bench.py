@@ -38,12 +38,13 @@ def _machine() -> str:
     return f"{platform.machine()} {platform.python_implementation()} {platform.python_version()}"
 
 
-def _falls_run(vx, vy, vt, seconds, seed) -> tuple[bool, float, float]:
-    """One falls run (a job for naokit.executor): (fell, speed error [%], compute fraction)."""
+def _falls_run(vx, vy, vt, seconds, seed) -> tuple[bool, float, float, bool]:
+    """One falls run (a job for naokit.executor): (fell, speed error [%], compute fraction, fell at a
+    goal post)."""
     from naokit.walk.run import walk_with_request
 
     r = walk_with_request(vx, vy, vt, seconds, offsets="zero", seed=seed)
-    return bool(r.fell), float(r.speed_error_pct), float(r.compute_median_ms / r.cycle_ms)
+    return bool(r.fell), float(r.speed_error_pct), float(r.compute_median_ms / r.cycle_ms), bool(r.at_goal_post)
 
 
 def _sweep(jobs, executor, what: str) -> list:
@@ -72,29 +73,32 @@ def bench_falls(runs: int = 20, seconds: float = 30.0, seed: int = 1, cases=None
     results = _sweep(jobs, executor, "falls run")
     rows = []
     for c, (name, _vx, _vy, _vt) in enumerate(cases):
-        falls, errs, comp = 0, [], []
-        for i, (fell, err, frac) in enumerate(results[c * runs:(c + 1) * runs]):
+        falls, at_post, errs, comp = 0, 0, [], []
+        for i, (fell, err, frac, post) in enumerate(results[c * runs:(c + 1) * runs]):
             falls += fell
+            at_post += post
             if not fell:
                 errs.append(err)
             comp.append(frac)
             if progress:
                 progress(f"{name} run {i + 1}/{runs}: fell={fell} speed error {err:+.1f} %")
         e = np.asarray(errs)
-        rows.append({"case": name, "runs": runs, "seconds": seconds, "falls": falls,
+        rows.append({"case": name, "runs": runs, "seconds": seconds, "falls": falls, "falls_at_goal_post": at_post,
                      "speed_error_pct_mean": float(e.mean()) if len(e) else None,
                      "speed_error_pct_max_abs": float(np.abs(e).max()) if len(e) else None,
                      "compute_fraction_median": float(np.median(comp)),
                      "no_fall": falls == 0, "speed_within_10pct": bool(len(e) and np.abs(e).max() <= 10.0)})
-    table = [[r["case"], r["runs"], r["seconds"], r["falls"],
+    table = [[r["case"], r["runs"], r["seconds"], r["falls"], r["falls_at_goal_post"],
               None if r["speed_error_pct_mean"] is None else round(r["speed_error_pct_mean"], 1),
               None if r["speed_error_pct_max_abs"] is None else round(r["speed_error_pct_max_abs"], 1)] for r in rows]
     return {"benchmark": "falls", "target": "no fall in 20 runs of 30 s per case; achieved speed within 10 %",
             "rows": rows, "machine": _machine(), "seeds": f"robot seeds {seed * 1000}..{seed * 1000 + runs - 1}",
-            "scene_set": "straight request walks from (-5, 3) facing +x, clear of the goal posts (zero offsets)",
+            "scene_set": "straight request walks from (-5, 3) facing +x (zero offsets); a walk that drifts 2 m "
+                         "sideways reaches the far goal post (falls there are counted apart)",
             "tables": [{"name": "falls", "title": f"Falls and achieved speed (ground truth, steady state), {runs} runs "
                                                   f"of {seconds:.0f} s per case",
-                        "columns": ["case", "runs", "seconds", "falls", "speed error mean [%]", "speed error max |%|"],
+                        "columns": ["case", "runs", "seconds", "falls", "of which at a goal post",
+                                    "speed error mean [%]", "speed error max |%|"],
                         "rows": table}]}
 
 

@@ -27,6 +27,16 @@ from naokit.walk.params import WalkParams
 # at y = 3 m (the touchline; MuJoCo's floor plane collides without bound). From (-4, 2) the
 # drifting 350 mm/s walk of tuning seed 2004 ran into the far goal post after ~24 s and fell.
 CLEAR_LANE_START = (-5.0, 3.0, 0.0)
+GOAL_POST_NEAR = 0.5  # [m] a fall with the torso this close to a goal post counts as one at the post
+
+
+def near_goal_post(x: float, y: float) -> bool:
+    """Is the field point (x, y) [m] within `GOAL_POST_NEAR` of one of the simulator's goal posts?"""
+    from naokit.sim import field as sf
+
+    r = sf.GOAL_POST_DIAMETER / 2
+    return any(math.hypot(x - sx * (sf.FIELD_LENGTH / 2 + r), y - sy * (sf.GOAL_INNER_WIDTH / 2 + r)) < GOAL_POST_NEAR
+               for sx in (-1.0, 1.0) for sy in (-1.0, 1.0))
 
 
 @dataclass
@@ -44,6 +54,8 @@ class RequestWalkResult:
     push_n: float
     step_adjustments: int
     max_tilt_deg: float  # true torso tilt after the start
+    end_xy: tuple[float, float] = (0.0, 0.0)  # true torso position at the end (or the fall) [m]
+    at_goal_post: bool = False  # it fell within GOAL_POST_NEAR of a goal post (an obstacle in the lane)
 
     def to_json(self) -> dict:
         d = asdict(self)
@@ -122,7 +134,9 @@ def walk_with_request(vx: float, vy: float, vtheta: float, seconds: float, offse
     i = int(np.argmax([abs(req.vx) / 0.3, abs(req.vy) / 0.1, abs(req.vtheta) / 1.0]))
     err = 100.0 * (ach[i] - reqv[i]) / reqv[i] if abs(reqv[i]) > 1e-9 else 0.0
     ct = np.asarray(engine.compute_times) * 1000.0
+    end = simio.true_torso_pose(robot)
     return RequestWalkResult(reqv, req.clipped, seconds, fell_at is not None, fell_at, ach, float(err),
                              float(np.median(ct)) if len(ct) else 0.0,
                              float(np.percentile(ct, 95)) if len(ct) else 0.0, engine.dt * 1000.0,
-                             push_n, engine.adjustments, math.degrees(max_tilt))
+                             push_n, engine.adjustments, math.degrees(max_tilt), (float(end[0]), float(end[1])),
+                             fell_at is not None and near_goal_post(float(end[0]), float(end[1])))
