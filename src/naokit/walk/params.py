@@ -67,9 +67,10 @@ class GaitParams:
     stepHeight: float = 0.020  # peak swing-foot height [m]
     torsoPitch: float = 0.0  # forward lean of the torso [rad]
     strideScaleX: float = 0.91  # planned forward step = request x this (the servos overshoot each step, see docs)
-    queuedStrideGainX: float = 0.965  # queued footsteps: a forward step d [m] is planned as strideScaleX x
-    queuedStrideOffsetX: float = 0.0034  # (d - offset) / gain (linear to 0 below 2 x offset); measured: 3 and
-    # 6 cm queued steps walk 0.965 d + 3.4 mm with strideScaleX alone (realistic robot seeds 21-24)
+    queuedStrideGainX: float = 0.986  # queued footsteps: a forward step d [m] is planned as strideScaleX x
+    queuedStrideOffsetX: float = 0.0041  # (d - offset) / gain (linear to 0 below 2 x offset); measured: 3 and
+    # 6 cm queued steps walk 0.986 d + 4.1 mm with strideScaleX alone (realistic robot seeds 21-24, with the
+    # swing timing; 0.965 d + 3.4 mm with the plan's swing, swingSpeedLimit = 0)
     swingStart: float = 0.0  # fraction of single support when the swing foot starts moving forward
     # stride feedback (naokit.walk.stride_feedback): the forward stride gain follows the measured
     # (leg odometry) against the commanded progress over `strideFeedbackSteps` steady steps
