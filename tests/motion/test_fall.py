@@ -76,3 +76,46 @@ def test_standing_and_walking_stance_never_trigger_the_guard():
 def test_fall_direction_from_the_imu_angles():
     assert fall_direction(0.0, 0.8) == "front" and fall_direction(0.0, -0.8) == "back"
     assert fall_direction(0.8, 0.1) == "right" and fall_direction(-0.8, 0.1) == "left"
+
+
+def test_the_gyro_look_ahead_fires_on_a_fast_tip_only():
+    from types import SimpleNamespace
+
+    from naokit.motion.fall import FALLING_TILT, PREDICT_RATE, PREDICT_S
+
+    tilt = math.radians(20.0)  # below EARLY_TILT: the previous guard waits
+    fast = 4.0  # [rad/s]
+    assert fast > PREDICT_RATE and tilt + fast * PREDICT_S > FALLING_TILT  # really beyond the look-ahead threshold
+    tipping_back = SimpleNamespace(angle_x=0.0, angle_y=-tilt, gyro=(0.0, -fast, 0.0))
+    assert FallGuard.check(tipping_back)
+    assert not FallGuard.check(tipping_back, predict_s=0.0)  # the previous guard: tilt thresholds only
+    returning = SimpleNamespace(angle_x=0.0, angle_y=-tilt, gyro=(0.0, fast, 0.0))  # swinging back upright
+    assert not FallGuard.check(returning)
+    # below PREDICT_RATE no look-ahead fires, even with a look-ahead long enough to pass FALLING_TILT
+    slow = SimpleNamespace(angle_x=0.0, angle_y=-tilt, gyro=(0.0, -(PREDICT_RATE - 0.1), 0.0))
+    assert tilt + (PREDICT_RATE - 0.1) * 0.3 > FALLING_TILT
+    assert not FallGuard.check(slow, predict_s=0.3)
+
+
+def test_a_backward_fall_is_soft_earlier_before_the_first_body_contact_than_with_the_previous_guard():
+    # MuJoCo's contacts are the truth: the first floor contact of anything but the feet
+    from naokit.sim.getup import fall_trial
+    from naokit.sim.realism import Realism
+
+    new = fall_trial("back", True, 3, realism=Realism("realistic"))
+    old = fall_trial("back", True, 3, realism=Realism("realistic"), predict_s=0.0)
+    assert new.falls_counted == 1 and old.falls_counted == 1
+    assert new.detected_before_contact_s > old.detected_before_contact_s
+    assert new.soft_before_contact_s > 0.0 and new.soft_before_ground
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("push_n", [0.0, 15.0])
+def test_walking_never_triggers_the_look_ahead(push_n):
+    # a normal walk (and one with a push it survives) on the realistic profile: MuJoCo says it did not fall,
+    # so any detection would be false
+    from naokit.sim.fall_trials import walk_watch_job
+
+    w = walk_watch_job(0.3, 6.0, 7, "realistic", push_n=push_n, push_at_s=3.2, push_dir=math.pi / 2)
+    assert not w["fell"]
+    assert w["detected_at_s"] is None

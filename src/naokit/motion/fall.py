@@ -6,14 +6,19 @@ IMU then). States:
 
 * ``upright`` - nothing to do; `cycle()` returns False and commands nothing.
 * ``falling`` - the torso tilt (IMU angleX/angleY) is beyond `FALLING_TILT`, or beyond
-  `EARLY_TILT` while still tipping further at more than `EARLY_RATE` (gyro): the guard takes
-  over. It commands the protective posture for the direction of the fall - falling forwards:
+  `EARLY_TILT` while still tipping further at more than `EARLY_RATE` (gyro), or - the gyro
+  look-ahead - tipping further at more than `PREDICT_RATE` so fast that tilt + rate x `PREDICT_S`
+  passes `FALLING_TILT`: the guard takes over. (In a fast fall the filtered IMU angle lags far
+  behind the true tilt - the accelerometer does not see gravity alone then - while the gyro does
+  not lag; `benchmarks/sim_safe_fall.py` measures both variants. ``FallGuard(robot, predict_s=0)``
+  is the previous guard.) It commands the protective posture for the direction of the fall - falling forwards:
   arms forwards and bent (the forearms take the impact), head back (the face away from the
   floor); backwards: arms back at the sides, head forwards (chin to the chest); sideways: the
   arms in, head forwards; the legs bend, so a backward fall becomes sitting down - at
   `PROTECT_STIFFNESS` for `PROTECT_S` (the arms and head move into place), then, or as soon as
-  the tilt passes `IMPACT_TILT`, every joint goes down to `IMPACT_STIFFNESS` so the motors do
-  not fight the impact.
+  the tilt `PREDICT_S` ahead (tilt + rate x `PREDICT_S`; the tilt itself with ``predict_s=0``)
+  passes `IMPACT_TILT`, every joint goes down to `IMPACT_STIFFNESS` so the motors do not fight
+  the impact.
 * ``lying`` - the tilt is beyond `LYING_TILT` and the gyro has stayed below `STILL_RATE` for
   `STILL_S`: the fall is over; the caller starts a get-up (`naokit.motion.getup.GetUp`), and
   `reset()` re-arms the guard once the robot stands again.
@@ -41,6 +46,9 @@ STILL_S = 0.3  # [s]
 PROTECT_STIFFNESS = 0.6
 PROTECT_S = 0.1  # [s] at PROTECT_STIFFNESS before going soft (at the latest)
 IMPACT_STIFFNESS = 0.15
+# gyro look-ahead (chosen on the pushed falls and walks of seeds 900-909, benchmarks/sim_safe_fall.py)
+PREDICT_S = 0.1  # [s] falling once tilt + rate * PREDICT_S passes FALLING_TILT; soft once it passes IMPACT_TILT (0 = off)
+PREDICT_RATE = 2.0  # [rad/s] ... while tipping further at least this fast (binds only for PREDICT_S > 0.13 s)
 
 # protective postures (degrees, `naokit.motion.keyframes.pose`)
 PROTECT = {
@@ -61,8 +69,9 @@ def fall_direction(angle_x: float, angle_y: float) -> str:
 class FallGuard:
     """Fall detection + safe fall for one robot (see the module docstring)."""
 
-    def __init__(self, robot: Robot) -> None:
+    def __init__(self, robot: Robot, predict_s: float = PREDICT_S) -> None:
         self.robot = robot
+        self.predict_s = float(predict_s)
         self.dt = float(robot.dt)
         self.state = "upright"
         self.direction: str | None = None
@@ -76,18 +85,22 @@ class FallGuard:
         return self.state != "upright"
 
     @staticmethod
-    def check(imu) -> bool:
-        """True if the IMU says the robot is falling."""
+    def tilt_and_rate(imu) -> tuple[float, float]:
+        """The IMU tilt [rad] and how fast it grows [rad/s] (gyro x drives angleX, gyro y angleY)."""
         ax, ay = float(imu.angle_x), float(imu.angle_y)
         tilt = math.hypot(ax, ay)
+        g = np.asarray(imu.gyro, dtype=float)
+        return tilt, (ax * g[0] + ay * g[1]) / max(tilt, 1e-9)
+
+    @staticmethod
+    def check(imu, predict_s: float = PREDICT_S) -> bool:
+        """True if the IMU says the robot is falling (`predict_s` = 0: the tilt thresholds only)."""
+        tilt, rate = FallGuard.tilt_and_rate(imu)
         if tilt > FALLING_TILT:
             return True
-        if tilt > EARLY_TILT:
-            g = np.asarray(imu.gyro, dtype=float)
-            # rate of the tilt magnitude: gyro x drives angleX (roll), gyro y drives angleY (pitch)
-            rate = (ax * g[0] + ay * g[1]) / max(tilt, 1e-9)
-            return rate > EARLY_RATE
-        return False
+        if tilt > EARLY_TILT and rate > EARLY_RATE:
+            return True
+        return predict_s > 0 and rate > PREDICT_RATE and tilt + rate * predict_s > FALLING_TILT
 
     def reset(self) -> None:
         """Re-arm after the robot has stood up again."""
@@ -98,9 +111,9 @@ class FallGuard:
     def cycle(self) -> bool:
         """One control cycle; True while the guard is in charge (falling or lying)."""
         imu = self.robot.imu()
-        tilt = math.hypot(float(imu.angle_x), float(imu.angle_y))
+        tilt, tipping = self.tilt_and_rate(imu)
         if self.state == "upright":
-            if not self.check(imu):
+            if not self.check(imu, self.predict_s):
                 return False
             self.state = "falling"
             self.falls += 1
@@ -109,7 +122,8 @@ class FallGuard:
             self.direction = fall_direction(imu.angle_x, imu.angle_y)
         target = PROTECT[self.direction]
         if self.state == "falling":
-            if tilt > IMPACT_TILT or self.robot.time() - self.fell_at >= PROTECT_S - 1e-9:
+            ahead = tilt + max(tipping, 0.0) * self.predict_s  # the tilt predict_s from now
+            if ahead > IMPACT_TILT or self.robot.time() - self.fell_at >= PROTECT_S - 1e-9:
                 if self.impact_stiffness_at is None:
                     self.impact_stiffness_at = float(self.robot.time())
                 self.robot.command(target, np.full(len(target), IMPACT_STIFFNESS))

@@ -19,8 +19,8 @@ The key frames were tuned on seeds 1-30 and 101-120 (the rock-back variants on 1
 back motion on 1-12, the side rolls on 1-10, the engine checked on 1-40 and 101-129); benchmarks use other
 seeds (201..). `trial_job`/`fall_job` run one trial as an executor job (`naokit.executor`).
 
-`fall_trial(direction, guarded, seed)`: a standing robot pushed over (25 N for 0.3 s, +-15 deg
-around the direction), with or without the `naokit.motion.fall.FallGuard`; reports whether
+`fall_trial(direction, guarded, seed, predict_s=None)`: a standing robot pushed over (25 N for 0.3 s,
++-15 deg around the direction), with or without the `naokit.motion.fall.FallGuard`; reports whether
 the fall was counted, how long before the torso was down the guard acted, whether every joint
 was soft by then, and the head's peak contact force and speed at first contact.
 """
@@ -223,9 +223,10 @@ def trial_job(side: str, seed: int, profile: str) -> dict:
     return asdict(run_trial(side, seed, Realism(profile)))
 
 
-def fall_job(direction: str, guarded: bool, seed: int, profile: str) -> dict:
-    """One pushed fall as an executor job: the `FallTrial`'s fields as a dict."""
-    return asdict(fall_trial(direction, guarded, seed, realism=Realism(profile)))
+def fall_job(direction: str, guarded: bool, seed: int, profile: str, predict_s: float | None = None) -> dict:
+    """One pushed fall as an executor job: the `FallTrial`'s fields as a dict (`predict_s`: the
+    guard's gyro look-ahead, None = `naokit.motion.fall.PREDICT_S`)."""
+    return asdict(fall_trial(direction, guarded, seed, realism=Realism(profile), predict_s=predict_s))
 
 
 @dataclass
@@ -238,12 +239,16 @@ class FallTrial:
     soft_before_ground: bool | None  # stiffness at IMPACT_STIFFNESS when the torso was down
     head_peak_force_n: float  # largest head-floor contact force
     head_speed_at_contact_m_s: float | None
+    soft_before_ground_s: float | None = None  # how long before the torso was down every joint was soft
+    detected_before_contact_s: float | None = None  # detection -> first floor contact other than the feet
+    soft_before_contact_s: float | None = None  # all joints soft -> first floor contact other than the feet
 
 
-def fall_trial(direction: str, guarded: bool, seed: int, force_n: float = 25.0, realism: Realism | None = None) -> FallTrial:
+def fall_trial(direction: str, guarded: bool, seed: int, force_n: float = 25.0, realism: Realism | None = None,
+               predict_s: float | None = None) -> FallTrial:
     """A standing robot pushed over (`force_n` for 0.3 s towards `direction`), with or without
     the `FallGuard` safe fall; the head impact is read from MuJoCo's contact forces."""
-    from naokit.motion.fall import IMPACT_STIFFNESS, FallGuard
+    from naokit.motion.fall import IMPACT_STIFFNESS, PREDICT_S, FallGuard
 
     dirs = {"front": 0.0, "back": math.pi, "left": math.pi / 2, "right": -math.pi / 2}
     if direction not in dirs:
@@ -254,11 +259,13 @@ def fall_trial(direction: str, guarded: bool, seed: int, force_n: float = 25.0, 
     r.step(50)
     a = dirs[direction] + math.radians(float(np.random.default_rng([seed, 5]).uniform(-15, 15)))
     r.push((force_n * math.cos(a), force_n * math.sin(a), 0.0), 0.3)
-    guard = FallGuard(r)
+    guard = FallGuard(r, PREDICT_S if predict_s is None else predict_s)
     m, d = r.model, r.data
     head = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "head")
     f6, vel = np.zeros(6), np.zeros(6)
-    peak, speed, ground, soft = 0.0, None, None, None
+    peak, speed, ground, soft, contact = 0.0, None, None, None, None
+    root = m.body_rootid[robot_torso(m)]
+    feet = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in ("l_ankle", "r_ankle")}
     for _ in range(int(round(3.0 / r.dt))):
         if guarded:
             guard.cycle()
@@ -268,6 +275,9 @@ def fall_trial(direction: str, guarded: bool, seed: int, force_n: float = 25.0, 
             soft = bool(np.all(r._stiffness <= IMPACT_STIFFNESS + 1e-9))
         for i in range(d.ncon):
             c = d.contact[i]
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if contact is None and 0 in (b1, b2) and m.body_rootid[b1 or b2] == root and (b1 or b2) not in feet:
+                contact = r.time()  # the first floor contact of the body other than the feet (MuJoCo's truth)
             if head in (c.geom1, c.geom2):
                 mujoco.mj_contactForce(m, d, i, f6)
                 peak = max(peak, abs(float(f6[0])))
@@ -275,5 +285,10 @@ def fall_trial(direction: str, guarded: bool, seed: int, force_n: float = 25.0, 
                     mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[head]), vel, 0)
                     speed = float(np.linalg.norm(vel[3:]))
     before = None if (guard.fell_at is None or ground is None) else round(ground - guard.fell_at, 3)
+    soft_lead = None if (guard.impact_stiffness_at is None or ground is None) else round(ground - guard.impact_stiffness_at, 3)
+    def lead(at):
+        return None if (not guarded or at is None or contact is None) else round(contact - at, 3)
+
     return FallTrial(direction, guarded, seed, guard.falls, before, soft if guarded else None, round(peak, 1),
-                     None if speed is None else round(speed, 3))
+                     None if speed is None else round(speed, 3), soft_lead if guarded else None,
+                     lead(guard.fell_at), lead(guard.impact_stiffness_at))
