@@ -70,21 +70,28 @@ def test_disturbed_steps_speed_changes_and_slow_walking_do_not_count():
 
 @pytest.mark.slow
 def test_on_the_simulator_the_feedback_removes_most_of_the_overshoot_at_350_mm_s():
-    """Tuning seed 3001 (realistic robot): the fixed stride scale alone walks ~+15 % too fast
-    (ground truth); with the feedback the error is a few per cent (what is left is mostly the
-    leg odometry's own under-reading)."""
+    """Tuning seed 3001 (realistic robot), the plan's swing (`swingSpeedLimit = 0`, where the
+    overshoot was found): the fixed stride scale alone walks ~+15 % too fast (ground truth); with
+    the feedback the error is a few per cent (what is left is mostly the leg odometry's own
+    under-reading). The default engine (swing timing + feedback) stays within the same bound (its
+    legs overshoot less: without the feedback it walked only ~+4 % fast on this seed)."""
     from naokit.sim.realism import Realism, use
     from naokit.walk.params import WalkParams
     from naokit.walk.run import walk_with_request
 
+    plan_swing = WalkParams()
+    plan_swing.gait.swingSpeedLimit = 0.0
     off = WalkParams()
+    off.gait.swingSpeedLimit = 0.0
     off.gait.strideFeedback = False
     with use(Realism.realistic()):
         without = walk_with_request(0.35, 0.0, 0.0, 20.0, seed=3001, params=off, settle_s=6.0)
-        with_fb = walk_with_request(0.35, 0.0, 0.0, 20.0, seed=3001, settle_s=6.0)
-    assert not without.fell and not with_fb.fell
+        with_fb = walk_with_request(0.35, 0.0, 0.0, 20.0, seed=3001, params=plan_swing, settle_s=6.0)
+        default = walk_with_request(0.35, 0.0, 0.0, 20.0, seed=3001, settle_s=6.0)
+    assert not without.fell and not with_fb.fell and not default.fell
     assert without.speed_error_pct > 10.0
     assert abs(with_fb.speed_error_pct) < 6.0
+    assert abs(default.speed_error_pct) < 6.0
 
 
 # ---- the stride gain in the gait's two frames (command frame = where the feet should land) --
