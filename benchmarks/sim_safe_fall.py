@@ -10,9 +10,10 @@ origin below 0.12 m) and before the first floor contact of anything but the feet
 the guard detected the fall and had every joint soft, and the head's peak contact force.
 
 False detections: the detector (`FallGuard.check`, both variants) watches `--walks` straight walks
-at 300 mm/s for 8 s without a push and `--walks` walks with a 20 N / 0.1 s push at 3.0-3.5 s from
-the right, left, behind and front in turn (seeds `--seed` + k; no encoder offsets); a detection in a
-walk that did not fall (MuJoCo: torso low or tilted, watched 1.5 s longer) is a false detection.
+for 8 s in each case of `WALK_CASES` - 300 and 400 mm/s without a push, 300 mm/s with a 20 N or a
+25 N / 0.1 s push at 3.0-3.5 s from the right, left, behind and front in turn (seeds `--seed` + k;
+no encoder offsets); a detection in a walk that did not fall (MuJoCo: torso low or tilted, watched
+1.5 s longer) is a false detection.
 
     nice .venv/bin/python benchmarks/sim_safe_fall.py [--falls 10] [--walks 10] [--seed 950]
         [--tuning-seed 900] [--realism realistic] [--workers 2] [--json]
@@ -35,18 +36,22 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 DIRECTIONS = ("front", "back", "left", "right")
 VARIANTS = (("none", False, None), ("guard", True, None), ("previous", True, 0.0))
-WALK_SPEED = 0.3  # [m/s]
 WALK_S = 8.0
-PUSH_N, PUSH_S = 20.0, 0.1
+PUSH_S = 0.1
+# (row label, job prefix, speed [m/s], push [N]); 25 N topples about half of the walks: the survivors are near-falls
+WALK_CASES = (("walk 300 mm/s, no push", "walk", 0.3, 0.0), ("walk 400 mm/s, no push", "fast", 0.4, 0.0),
+              ("walk 300 mm/s, 20 N / 0.1 s push", "push", 0.3, 20.0),
+              ("walk 300 mm/s, 25 N / 0.1 s push", "hard", 0.3, 25.0))
 PUSH_DIRS = (("right", math.pi / 2), ("left", -math.pi / 2), ("behind", 0.0), ("front", math.pi))
 # the seeds PREDICT_S / PREDICT_RATE were chosen on (pushed falls and walks); a headline set must avoid them
-TUNING_SEEDS = "900-909 (falls and walks); 801-803 looked at (the get-up bench's safe_fall table)"
+TUNING_SEEDS = ("900-909 (falls and walks); 801-803 looked at (the get-up bench's safe_fall table); 920-929 looked at "
+                "(walks at 400 mm/s and with 25 N pushes, before they became walk cases)")
 
 
 def options(ap) -> None:
     ap.add_argument("--falls", type=cc.int_range(1, 200), default=10, help="pushed falls per direction (default: 10)")
     ap.add_argument("--walks", type=cc.int_range(0, 200), default=10,
-                    help="walks without and walks with a push, each (default: 10; 0 = no false-detection table)")
+                    help="walks per walk case (default: 10; 0 = no false-detection table)")
     ap.add_argument("--tuning-seed", dest="tuning_seed", type=cc.int_range(0, 10**6), default=900,
                     help="also run the same trials on the tuning seeds N.. and report them apart (tables safe_fall_tuning, "
                          "false_detections_tuning; default: 900 = the seeds the look-ahead was chosen on; 0 = off)")
@@ -74,12 +79,11 @@ def _jobs(a, first: int) -> list:
 
     jobs = [Job(f"fall-{d}-{v}-{s}", fall_job, (d, g, s, a.realism, ps), seed=s)
             for d in DIRECTIONS for v, g, ps in VARIANTS for s in range(first, first + a.falls)]
-    walk_seeds = range(first, first + a.walks)
-    jobs += [Job(f"walk-{s}", walk_watch_job, (WALK_SPEED, WALK_S, s, a.realism), seed=s) for s in walk_seeds]
-    for k, s in enumerate(walk_seeds):
-        at = 3.0 + 0.5 * ((s * 0.618034) % 1.0)  # spread over the gait phase
-        jobs.append(Job(f"push-{s}", walk_watch_job, (WALK_SPEED, WALK_S, s, a.realism, PUSH_N, at,
-                                                      PUSH_DIRS[k % len(PUSH_DIRS)][1], PUSH_S), seed=s))
+    for _label, prefix, speed, push_n in WALK_CASES:
+        for k, s in enumerate(range(first, first + a.walks)):
+            at = 3.0 + 0.5 * ((s * 0.618034) % 1.0)  # spread over the gait phase
+            jobs.append(Job(f"{prefix}-{s}", walk_watch_job, (speed, WALK_S, s, a.realism, push_n, at,
+                                                              PUSH_DIRS[k % len(PUSH_DIRS)][1], PUSH_S), seed=s))
     return jobs
 
 
@@ -113,7 +117,7 @@ def _tables(a, out: dict, first: int, suffix: str, what: str) -> tuple[list, lis
     if a.walks:
         walk_seeds = range(first, first + a.walks)
         wrows = []
-        for label, prefix in (("walk 300 mm/s, no push", "walk"), ("walk 300 mm/s, 20 N / 0.1 s push", "push")):
+        for label, prefix, _speed, _push in WALK_CASES:
             w = [out[f"{prefix}-{s}"] for s in walk_seeds]
             walks += w
             stood = [x for x in w if not x["fell"]]
@@ -144,7 +148,7 @@ def run(a, progress) -> dict:
 
     jobs = [Job(f"set{first}.{j.key}", j.fn, j.args, j.kwargs, j.seed) for first, _suf, _what in sets for j in _jobs(a, first)]
     progress(f"{len(jobs)} jobs on {len(sets)} seed set(s): {a.falls} pushed falls per direction x {len(VARIANTS)} "
-             f"variants, {a.walks} walks without and {a.walks} with a push ...")
+             f"variants, {a.walks} walks in each of {len(WALK_CASES)} walk cases ...")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         sweep = run_jobs(jobs, executor_from_args(a, len(jobs)),
@@ -155,8 +159,8 @@ def run(a, progress) -> dict:
     results = dict(zip([j.key for j in jobs], sweep.results, strict=True))
     from naokit.motion.fall import PREDICT_RATE, PREDICT_S
 
-    result = {"realism": a.realism, "scene_set": "pushed standing robots (25 N / 0.3 s); straight walks at 300 mm/s from "
-                                                 "(-3, 3), with and without a 20 N / 0.1 s push",
+    result = {"realism": a.realism, "scene_set": "pushed standing robots (25 N / 0.3 s); straight walks at 300/400 mm/s "
+                                                 "from (-3, 3), at 300 mm/s with a 20 or 25 N / 0.1 s push",
               "tuning_seeds": TUNING_SEEDS, "guard": {"predict_s": PREDICT_S, "predict_rate": PREDICT_RATE},
               "executor": sweep.executor, "tables": []}
     seeds = []
