@@ -41,6 +41,24 @@ def test_every_sweep_stays_inside_the_head_range(field):
     assert max(pitches) - min(pitches) > 0.8
 
 
+def test_planned_rows_keep_their_pitch_and_narrow_in_yaw():
+    from naokit.field import load_field
+    from naokit.vision.adapters.sim_shots import intrinsics_of_render
+    from naokit.vision.matrix.sweep import MAX_PITCH_SHIFT, PLAN_ROWS, plan_sweep
+
+    fld, pose, K = load_field("hsl2026-small"), standard_pose("hsl2026-small"), intrinsics_of_render(640, 480)
+    top_row = ((0.45, ("top",)),)
+    poses = plan_sweep(fld, pose, K, rows=top_row)
+    # Aldebaran's table: 0.45 - 0.10 rad (20.1 deg) down is allowed up to ~43 deg of yaw (between
+    # 43.32 deg / 21.20 and 51.74 / 18.91 deg, less the 0.02 rad margin)
+    assert poses and all(abs(p - 0.45) <= MAX_PITCH_SHIFT + 1e-9 for _, p in poses)
+    assert max(abs(y) for y, _ in poses) < D(44) and max(abs(y) for y, _ in poses) > D(30)
+    flat = plan_sweep(fld, pose, K, rows=top_row, max_shift=math.inf)  # the flattened row: every yaw
+    assert max(abs(y) for y, _ in flat) > D(80) and min(p for _, p in flat) < D(13)
+    for y, p in plan_sweep(fld, pose, K, rows=PLAN_ROWS):
+        assert within_head_limits(y, p) and min(abs(p - r) for r, _ in PLAN_ROWS) <= MAX_PITCH_SHIFT + 1e-9
+
+
 def test_chessboard_placements_are_reachable_and_floor_boards_follow_the_view():
     for seed in range(5):
         for ps in (placements(np.random.default_rng([seed, 41])), standard_placements(np.random.default_rng(seed))):

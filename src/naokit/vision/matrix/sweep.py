@@ -17,9 +17,16 @@ model, projected through the nominal head chain at the stated pose, shows at lea
 than `MAX_RANGE_M`, inside field + border), rows visited in a serpentine. Poses are within the NAO's head limits:
 where a row's pitch is outside the range the shell allows at that yaw
 (`naokit.robot.head_limits`, Aldebaran's anti-collision table), the pose takes the nearest
-allowed pitch (`LIMIT_MARGIN` inside), so the rows narrow where the head cannot go (the top row
-0.45 rad is only reachable for |HeadYaw| < 19 deg, the bottom row -0.45 rad for < 57 deg).
-Nothing here looks at an image: the plan only says where lines should be.
+allowed pitch (`LIMIT_MARGIN` inside), but only where that moves it by at most `MAX_PITCH_SHIFT`:
+a row keeps its pitch and narrows in yaw where the head cannot go (the top row 0.45 rad is only
+reachable for |HeadYaw| < 19 deg, within 0.1 rad of it for < 43 deg; the bottom row -0.45 rad
+for < 57 deg, within 0.1 rad except between 78 and 98 deg). Flattening the rows instead (every
+yaw, the nearest reachable pitch) lost the pitch spread at large yaw (the top row came down to
+0.2 rad there) and with it much of what tells a pose's own HeadYaw reading error apart from its
+other readings (the fit's per-pose readings, `lines.py` step 5). On the rendered sets of seeds 1-7
+the fitted per-pose HeadYaw errors followed the truth with a correlation of 0.70 on average
+with the shift limit against 0.60 without (seed 7: 0.78 against 0.53). Nothing here looks at an
+image: the plan only says where lines should be.
 """
 
 from __future__ import annotations
@@ -35,6 +42,7 @@ from naokit.vision.matrix.camera_model import OPTICAL_FROM_CAMERA, CameraIntrins
 
 HEAD_YAW_MAX = 2.03  # [rad] the approach (+0.05 rad) stays inside the NAO's +-2.0857
 LIMIT_MARGIN = 0.02  # [rad] poses stay this far inside the head's anti-collision range
+MAX_PITCH_SHIFT = 0.10  # [rad] a row's pose may move this far from the row's pitch into the head's range
 PLAN_ROWS: tuple[tuple[float, tuple[str, ...]], ...] = (
     (-0.45, ("bottom",)), (-0.15, ("top", "bottom")), (0.15, ("top", "bottom")), (0.45, ("top",)))
 PER_ROW = 5
@@ -85,16 +93,19 @@ def reachable_pitch(head_yaw: float, head_pitch: float) -> float:
 
 
 def plan_sweep(fld: Field, robot_pose: tuple[float, float, float], intrinsics: CameraIntrinsics,
-               rows=PLAN_ROWS, per_row: int = PER_ROW, min_visible_m: float = MIN_VISIBLE_M) -> list[tuple[float, float]]:
+               rows=PLAN_ROWS, per_row: int = PER_ROW, min_visible_m: float = MIN_VISIBLE_M,
+               max_shift: float = MAX_PITCH_SHIFT) -> list[tuple[float, float]]:
     """(head_yaw, head_pitch) [rad] in visiting order (see the module docstring); rows in which
     no camera would see lines are left out, so the list may be short or empty (the caller
-    refuses a plan without lines)."""
+    refuses a plan without lines). `max_shift` [rad]: how far a pose may leave its row's pitch
+    to be reachable (`math.inf`: every yaw, at the nearest reachable pitch)."""
     samples = _ground_samples(fld)
     cands = np.linspace(-HEAD_YAW_MAX, HEAD_YAW_MAX, 59)
     out: list[tuple[float, float]] = []
     n_rows = 0
     for pitch, cams in rows:
         at = {float(y): reachable_pitch(float(y), pitch) for y in cands}
+        at = {y: p for y, p in at.items() if abs(p - pitch) <= max_shift}
         ok = [y for y, p in at.items()
               if max(visible_line_m(fld, robot_pose, c, y, p, intrinsics, samples) for c in cams) >= min_visible_m]
         if not ok:
