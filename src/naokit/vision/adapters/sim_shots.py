@@ -24,6 +24,9 @@ Sweeps (head poses; both cameras are captured at each):
   -0.15, 0.15, 0.45 rad) x 5 yaws spread over the range in which the field model shows lines at
   the stated pose (the wide pitch range separates the camera pans from the robot's yaw; see
   that module); 1 s IMU window per pose.
+* `planned-flat` - the planned rows flattened where the head's shell stops them: every yaw at the
+  nearest reachable pitch (the rows' pitch spread is lost at large yaw; kept for comparison,
+  `benchmarks/camera_lines_rows.py`).
 * `bhuman5` - B-Human's automatic camera calibrator: head pans 2.1, 1.0, 0.1, -1.0, -2.1 rad
   (clamped to the NAO's +-2.0857), once at head tilt -0.25 rad (for the lower camera) and once
   at 0.38 rad (for the upper camera); head speed 0.5 rad/s, 0.5 s wait after each motion.
@@ -54,7 +57,7 @@ from naokit.vision.matrix.camera_model import CameraIntrinsics
 from naokit.vision.matrix.shots import Shot, ShotSet, save_shot_set
 
 HEAD_YAW_LIMIT = 2.08  # [rad] just inside the NAO HeadYaw range (+-2.0857)
-SWEEPS = ("planned", "bhuman5", "serpentine")
+SWEEPS = ("planned", "bhuman5", "serpentine", "planned-flat")
 DEFAULT_SWEEP = "planned"
 
 
@@ -62,14 +65,15 @@ def sweep_poses(name: str, field_name: str | None = None, robot_pose: tuple[floa
                 intrinsics: CameraIntrinsics | None = None) -> list[tuple[float, float]]:
     """(head_yaw, head_pitch) [rad] in the order the head visits them; `planned` needs the
     field, the stated pose and the camera intrinsics (`naokit.vision.matrix.sweep.plan_sweep`)."""
-    if name == "planned":
-        from naokit.vision.matrix.sweep import plan_sweep
+    if name in ("planned", "planned-flat"):
+        from naokit.vision.matrix.sweep import MAX_PITCH_SHIFT, plan_sweep
 
         fname = field_name or DEFAULT_FIELD
         pose = robot_pose if robot_pose is not None else standard_pose(fname)
-        poses = plan_sweep(load_field(fname), pose, intrinsics or intrinsics_of_render(640, 480))
+        poses = plan_sweep(load_field(fname), pose, intrinsics or intrinsics_of_render(640, 480),
+                           max_shift=MAX_PITCH_SHIFT if name == "planned" else math.inf)
         if not poses:
-            raise InputError(f"--sweep planned: no head pose shows field lines from the stated pose "
+            raise InputError(f"--sweep {name}: no head pose shows field lines from the stated pose "
                              f"({pose[0]:.2f}, {pose[1]:.2f}) m on {fname} (the robot stands off the field?)")
         return poses
     from naokit.vision.matrix.sweep import reachable_pitch  # the head's anti-collision range

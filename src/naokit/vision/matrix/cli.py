@@ -60,9 +60,10 @@ def register(csub) -> None:
                    help="--kind chessboard --renderer mujoco: person = robot and boards placed with a person's errors "
                         "(3 mm / 0.3 deg robot, 2 mm / 0.3 deg per board; default), exact = placed exactly")
     add_field_argument(p, " (--kind lines)")
-    p.add_argument("--sweep", choices=["planned", "bhuman5", "serpentine"], default="planned",
+    p.add_argument("--sweep", choices=["planned", "bhuman5", "serpentine", "planned-flat"], default="planned",
                    help="--kind lines: head sweep (planned: 4 head-pitch rows x 5 yaws where the field model shows "
-                        "lines, default; bhuman5: B-Human's 5 pans x 2 tilts; serpentine: NaoTH-style 9 x 4)")
+                        "lines, default; bhuman5: B-Human's 5 pans x 2 tilts; serpentine: NaoTH-style 9 x 4; "
+                        "planned-flat: the planned rows at the nearest reachable pitch, for comparison)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_realism_args(p)
     p.set_defaults(func=_shoot)
