@@ -5,6 +5,8 @@ bad input is one clear line and exit 2."""
 import json
 import socket
 
+import pytest
+
 from naokit.cli import main
 
 
@@ -37,3 +39,41 @@ def test_bad_input_exits_2_with_one_line(capsys):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert "Traceback" not in err and len(err.strip().splitlines()) >= 1
+
+
+@pytest.mark.slow
+def test_own_players_engines_run_under_the_players_instability_stop():
+    """In the world game the own team's engine is driven through its Player's stop (the one the
+    guard benchmark measures): a hard push from behind while walking halts the engine, the walk
+    request is held back while stopped and passed on again afterwards. Truth: MuJoCo (the push is
+    a force on the torso body, the walked speed the engine's gait)."""
+    from naokit.behavior.config import BehaviorConfig
+    from naokit.behavior.player import Player
+    from naokit.sim.world import World
+    from naokit.sim.world_game import RobotStats, _Body
+
+    world = World([(-2.0, 0.0, 0.0)], seed=3)
+    world.loop_owned = True
+    body = _Body(world.robots[0], RobotStats("own", 1))
+    body.robot.command(body.engine.nominal, body.engine._stiffness)
+    world.step(30)
+    body.engine.start(transition_s=world.dt, settle_s=0.0)
+    bot = Player(5, 1, BehaviorConfig())
+    body.attach(bot)
+    assert bot.engine_stop is not None and bot.engine_stop.engine is body.engine
+    body.request = (0.25, 0.0, 0.0)
+    speeds, stopped = [], []
+    for k in range(int(10.0 / world.dt)):
+        if int(4.0 / world.dt) <= k < int(4.1 / world.dt):  # 35 N for 0.1 s from behind
+            world.data.xfrc_applied[body.robot._torso, :3] = (35.0, 0.0, 0.0)
+        else:
+            world.data.xfrc_applied[body.robot._torso, :3] = 0.0
+        body.cycle()
+        world.step()
+        speeds.append(float(body.engine.gait.speed.vx) if body.engine.gait is not None else 0.0)
+        stopped.append(bot.guard.stopped)
+    assert max(speeds[: int(4.0 / world.dt)]) > 0.2 and not any(stopped[: int(4.0 / world.dt)])  # walking
+    assert bot.guard.stops >= 1  # the push stopped the walk ...
+    first = stopped.index(True)
+    assert min(speeds[first:first + int(1.0 / world.dt)]) < 0.05  # ... the engine halted
+    assert speeds[-1] > 0.2 and not stopped[-1]  # and walks on with the request after the hold

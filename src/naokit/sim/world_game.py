@@ -14,7 +14,10 @@ A "kick" request of a player standing at the ball gives the ball 1.8 m/s along i
 
 Falls: each robot has a `naokit.motion.fall.FallGuard` (safe fall), then the get-up of
 `naokit.motion.getup` and a fresh start of its walking engine; `falls` and `getups` count
-them per robot. Goals are counted when the ball crosses a goal line between the posts; then
+them per robot. The own team's engines run under their Players' instability stop
+(`Player.attach_engine` / `motion_cycle`: the IMU every control cycle, a halt with the impulse
+recovery's pause - the stop `naokit behavior guard-bench` measures); the opponents have none.
+Goals are counted when the ball crosses a goal line between the posts; then
 (and when the ball leaves the field) it is put back on the centre mark / the nearest touch line.
 
 Timing: the engines run at `control_dt` (20 ms, `naokit.sim.world`), the behaviour every
@@ -110,6 +113,14 @@ class _Body:
         self.goal: tuple[float, float, float] | None = None
         self.last_xy = robot.robot_pose_2d()[:2]
         self.engine_cpu = 0.0  # compute time of replaced engines [s]
+        self.player: Player | None = None  # own team: the Player whose instability stop drives the engine
+        self.request: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the walk request of the last behaviour frame
+
+    def attach(self, player: Player) -> None:
+        """The Player's motion layer owns this body's engine: its instability stop (the benchmarked
+        `EngineStop`) sees every control cycle and passes the walk request on."""
+        self.player = player
+        player.attach_engine(self.engine)
 
     @property
     def walking(self) -> bool:
@@ -118,6 +129,8 @@ class _Body:
     def cycle(self) -> None:
         r = self.robot
         if self.mode == "walk":
+            if self.player is not None:
+                self.player.motion_cycle(r.imu(), r.time(), self.request)
             self.engine.cycle()
             if self.guard.cycle():
                 self.mode = "fall"
@@ -135,6 +148,9 @@ class _Body:
                     self.stats.getups += 1
                     self.engine_cpu += float(sum(self.engine.compute_times))
                     self.engine = WalkingEngine(r)
+                    if self.player is not None:
+                        self.attach(self.player)
+                    self.request = (0.0, 0.0, 0.0)
                     self.restart = KeyframePlayer(r, [KeyFrame(0.4, self.engine.nominal, self.engine._stiffness, "stance")])
                     self.mode = "restart"
                 else:  # did not come up (or lies on a side): protect and try again
@@ -208,6 +224,8 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
     chans = [TeamChannel(team, host=a, dests=addrs, port=team_port(team), payload_limit=cfg.team.payload_limit)
              for a in addrs]
     bots = [Player(team, p, cfg, agent="Soccer", players_on_team=players) for p in range(1, players + 1)]
+    for b, bot in zip(bodies, bots, strict=False):  # the own team's engines run under their Players' stop
+        b.attach(bot)
     setup_s = time.perf_counter() - t_setup
     hx, hy, goal_half = fld.half_length, fld.half_width, fld.goal_inner_width / 2
     per_b = max(1, int(round(BEHAVIOUR_DT / world.dt)))
@@ -257,7 +275,10 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                             v = _speed_towards(b, pose, goal_pose, obst, lim, ctl)
                         else:
                             v = (0.0, 0.0, 0.0)
-                        b.engine.set_speed(*v)
+                        if b.player is not None:
+                            b.request = v  # the Player's motion layer passes it on (or holds it while stopped)
+                        else:
+                            b.engine.set_speed(*v)
                 returns += len(gc_ep.recv_all())
                 state = bots[0].game.state if bots else "playing"
                 if not states_seen or states_seen[-1] != state:
