@@ -69,6 +69,9 @@ def _num(v, fmt: str = "{}") -> str:
 
 
 def _seeds(r: Results, bench: str) -> str:
+    if bench == "walk_speed":  # the Fastest Walk's held-out seed sets (the rows the figure sums)
+        t = r.table("walk_speed", "fastest")
+        return ", ".join(str(row[0]).split("seeds ")[-1] for row in t["rows"] if "tuning" not in str(row[0]))
     s = r.result(bench).get("seeds")
     if isinstance(s, list):
         return ", ".join(map(str, s)) if len(s) <= 4 else f"{s[0]}..{s[-1]}"
@@ -137,11 +140,12 @@ def _falls(r: Results) -> str:
 
 
 def _fastest(r: Results) -> str:
-    f = "fastest"  # every seed set's row (walk_speed --fastest-seeds), medians per set
+    f = "fastest"  # every held-out seed set's row (walk_speed --fastest-seeds), medians per set
     t = r.table("walk_speed", f)
     c = {k: t["columns"].index(k) for k in ("finished", "runs", "falls", "median time [s]")}
-    total = {k: sum(row[c[k]] for row in t["rows"]) for k in ("finished", "runs", "falls")}
-    medians = " / ".join(f"{row[c['median time [s]']]}" for row in t["rows"])
+    rows = [row for row in t["rows"] if "tuning" not in str(row[0])]  # sets the engine was tuned on: not a headline
+    total = {k: sum(row[c[k]] for row in rows) for k in ("finished", "runs", "falls")}
+    medians = " / ".join(f"{row[c['median time [s]']]}" for row in rows)
     return f"{total['finished']}/{total['runs']} finished, {total['falls']} falls, median {medians} s"
 
 
