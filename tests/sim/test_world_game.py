@@ -25,7 +25,7 @@ def test_a_short_physics_game_reports_robots_and_realtime(tmp_path, capsys):
     assert d["realtime_factor"] > 0 and d["cpu_realtime_factor"] > 0
     assert d["gc_packets_sent"] == 6 and d["gc_packets_received"] == [6]  # real UDP packets every 0.5 s
     assert d["return_packets_received"] >= 2  # the player's return data (once a second) arrived
-    assert len(d["per_robot"]) == 2 and d["falls"] == 0
+    assert len(d["per_robot"]) == 2 and d["falls"] == 0 and d["engine_stop"] is False
     assert json.loads((tmp_path / "world_game.json").read_text())["robots"] == 2
 
 
@@ -43,8 +43,8 @@ def test_bad_input_exits_2_with_one_line(capsys):
 
 @pytest.mark.slow
 def test_own_players_engines_run_under_the_players_instability_stop():
-    """In the world game the own team's engine is driven through its Player's stop (the one the
-    guard benchmark measures): a hard push from behind while walking halts the engine, the walk
+    """With `--engine-stop` the world game drives the own team's engines through their Player's stop
+    (the one the guard benchmark measures): a hard push from behind while walking halts the engine, the walk
     request is held back while stopped and passed on again afterwards. Truth: MuJoCo (the push is
     a force on the torso body, the walked speed the engine's gait)."""
     from naokit.behavior.config import BehaviorConfig

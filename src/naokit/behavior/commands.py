@@ -92,6 +92,10 @@ def register(sub) -> None:
     g.add_argument("--field", default=None, help="with --opponents: field model (default: hsl2026-small)")
     g.add_argument("--seconds", type=cc.positive_float("s", 3600), default=60.0, help="simulated game time [s] (default: 60)")
     g.add_argument("--seed", type=cc.seed, default=1, help="random seed of the perception noise (default: 1)")
+    g.add_argument("--engine-stop", action="store_true",
+                   help="with --opponents: the own players' engines run under the Player's instability stop every "
+                        "control cycle (the guard-bench's halt); default: the stop on the behaviour frame's angles, "
+                        "a stand request (fewer falls in these games, docs/behavior.md)")
     g.add_argument("--gc-version", type=cc.int_range(12, 19), default=18, help="RoboCupGameControlData version 12-19 (default: 18)")
     g.add_argument("--gc-port", type=cc.port, default=3838, help="GameController data port (default: 3838)")
     g.add_argument("--return-port", type=cc.port, default=3939, help="GameController return port (default: 3939)")
@@ -309,7 +313,7 @@ def _world_game(args, cfg) -> int:
     out = Path(args.out)
     res = run_world_game(players=args.players, opponents=args.opponents, seconds=args.seconds, field_name=args.field,
                          seed=args.seed, gc_version=args.gc_version, team=args.team, gc_port=args.gc_port,
-                         return_port=args.return_port, cfg=cfg,
+                         return_port=args.return_port, cfg=cfg, engine_stop=args.engine_stop,
                          progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
     d = res.to_json()
     out.mkdir(parents=True, exist_ok=True)

@@ -14,10 +14,13 @@ A "kick" request of a player standing at the ball gives the ball 1.8 m/s along i
 
 Falls: each robot has a `naokit.motion.fall.FallGuard` (safe fall), then the get-up of
 `naokit.motion.getup` and a fresh start of its walking engine; `falls` and `getups` count
-them per robot. The own team's engines run under their Players' instability stop
+them per robot. The own players' instability stop: by default the Player's guard reads the
+behaviour frame's IMU angles and turns a stop into a stand request (the engine's ramp);
+`engine_stop=True` (`--engine-stop`) runs each own engine under its Player's stop instead
 (`Player.attach_engine` / `motion_cycle`: the IMU every control cycle, a halt with the impulse
-recovery's pause - the stop `naokit behavior guard-bench` measures); the opponents have none.
-Goals are counted when the ball crosses a goal line between the posts; then
+recovery's pause - the stop `naokit behavior guard-bench` measures on pushed straight walks). In
+these games (turning, accelerating, bumping robots) the halt made the own players fall more
+(docs/behavior.md), so it is not the default. The opponents have no stop. Goals are counted when the ball crosses a goal line between the posts; then
 (and when the ball leaves the field) it is put back on the centre mark / the nearest touch line.
 
 Timing: the engines run at `control_dt` (20 ms, `naokit.sim.world`), the behaviour every
@@ -92,6 +95,7 @@ class WorldGameResult:
     states_seen: list[str]
     per_robot: list[RobotStats] = field(default_factory=list)
     summary: str = ""
+    engine_stop: bool = False  # the own engines ran under the Players' stop (`--engine-stop`)
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -192,7 +196,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                    seed: int = 1, control_dt: float = 0.02, gc_version: int = 18, team: int = 5,
                    opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
                    return_port: int = gc.GAMECONTROLLER_RETURN_PORT, cfg: BehaviorConfig | None = None,
-                   progress=None) -> WorldGameResult:
+                   progress=None, engine_stop: bool = False) -> WorldGameResult:
     if not 1 <= players <= MAX_PLAYERS:
         raise InputError(f"--players must be 1..{MAX_PLAYERS} with --opponents, got {players}")
     if not 0 <= opponents <= MAX_PLAYERS:
@@ -224,7 +228,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
     chans = [TeamChannel(team, host=a, dests=addrs, port=team_port(team), payload_limit=cfg.team.payload_limit)
              for a in addrs]
     bots = [Player(team, p, cfg, agent="Soccer", players_on_team=players) for p in range(1, players + 1)]
-    for b, bot in zip(bodies, bots, strict=False):  # the own team's engines run under their Players' stop
+    for b, bot in zip(bodies, bots, strict=False) if engine_stop else ():  # engines under the Players' stop
         b.attach(bot)
     setup_s = time.perf_counter() - t_setup
     hx, hy, goal_half = fld.half_length, fld.half_width, fld.goal_inner_width / 2
@@ -316,6 +320,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
         round(sum(b.engine_cpu + float(sum(b.engine.compute_times)) for b in bodies) / cpu, 3),
         round(contact_cycles * world.dt, 2), len(pairs_seen),
         gc_sent, [r.stats.accepted for r in rx], returns, [c.sent for c in chans], states_seen, stats)
+    res.engine_stop = engine_stop
     res.summary = (f"{players} v {opponents} in one MuJoCo world ({fld.name}), {sim:.0f} s simulated: "
                    f"real-time factor {res.realtime_factor:.2f}x wall, {res.cpu_realtime_factor:.2f}x per CPU second; "
                    f"goals {goals[0]}:{goals[1]}, kicks {kicks}, falls {res.falls}, get-ups {res.getups}, "
