@@ -45,6 +45,7 @@ def run(a, progress) -> dict:
     from naokit.sim.world_game import run_world_game
 
     rows, runs = [], []
+    load = round(os.getloadavg()[0], 1)  # the machine's 1-min load at the start: wall figures need a quiet machine
     for players, opponents in _configs(a.configs):
         progress(f"{players} v {opponents}: {a.seconds:g} s simulated ...")
         with warnings.catch_warnings():
@@ -57,13 +58,13 @@ def run(a, progress) -> dict:
                      round(100 * r.engine_cpu_share), r.falls, r.getups, r.robot_contact_s, f"{r.goals_own}:{r.goals_opponent}"])
     head = next((x for x in runs if x["players"] == 4 and x["opponents"] == 4), runs[0])
     return {
-        "machine": platform.processor() or platform.machine(), "cpus": os.cpu_count(),
+        "machine": platform.processor() or platform.machine(), "cpus": os.cpu_count(), "load_average_at_start": load,
         "scene_set": "hsl2026-small field, own team (Player) v opponents (chase), kick-off positions",
         "seeds": str(a.seed), "seconds": a.seconds, "runs": runs,
         "target": "4 v 4 >= 1.0x real time", "target_met_cpu": head["cpu_realtime_factor"] >= 1.0,
         "target_met_wall": head["realtime_factor"] >= 1.0,
         "tables": [{"name": "realtime", "title": f"Whole games in one MuJoCo world, {a.seconds:g} s simulated each "
-                                                 f"(seed {a.seed}; machine loaded by other jobs)",
+                                                 f"(seed {a.seed}; {os.cpu_count()} cores, load average {load} at the start)",
                     "columns": ["game", "robots", "simulated [s]", "real-time factor (wall)",
                                 "real-time factor (per CPU s)", "engines' CPU share [%]", "falls", "get-ups",
                                 "robots in contact [s]", "goals"],
