@@ -20,8 +20,9 @@ behaviour frame's IMU angles and turns a stop into a stand request (the engine's
 (`Player.attach_engine` / `motion_cycle`: the IMU every control cycle, a halt with the impulse
 recovery's pause - the stop `naokit behavior guard-bench` measures on pushed straight walks). In
 these games (turning, accelerating, bumping robots) the halt made the own players fall more
-(docs/behavior.md), so it is not the default. The opponents have no stop. Goals are counted when the ball crosses a goal line between the posts; then
-(and when the ball leaves the field) it is put back on the centre mark / the nearest touch line.
+(docs/behavior.md), so it is not the default. The opponents have no stop. Goals are counted
+when the ball crosses a goal line between the posts; then (and when the ball leaves the field)
+it is put back on the centre mark / the nearest touch line.
 
 Timing: the engines run at `control_dt` (20 ms, `naokit.sim.world`), the behaviour every
 100 ms. `realtime_factor` = simulated seconds / wall-clock seconds, `cpu_realtime_factor` =
