@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import os
 import statistics
-import warnings
 
 from naokit import cli_common as cc
 from naokit.benchmark import run_script
@@ -81,8 +80,8 @@ def options(ap) -> None:
 
 def run(a, progress) -> dict:
     from naokit.errors import InputError
-    from naokit.executor import Job, executor_from_args, run_jobs
-    from naokit.sim.getup import fall_job, trial_job
+    from naokit.executor import Job, executor_from_args
+    from naokit.sim.getup import fall_job, run_trial_jobs, trial_job
 
     seeds = range(a.seed, a.seed + a.trials)
     also_starts = a.also_starts or a.starts
@@ -102,16 +101,7 @@ def run(a, progress) -> dict:
     progress(f"{len(jobs)} jobs: get-up from {', '.join(a.starts)} ({a.trials} trials each"
              + (f"; also {', '.join(also_starts)} on {len(a.also_seed)} more seed set(s)" if a.also_seed else "") + "), "
              f"{a.falls} pushed falls per direction without/with the guard ...")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        sweep = run_jobs(jobs, executor_from_args(a, len(jobs)),
-                         progress=lambda done, total, failed, eta: progress(f"  {done}/{total} jobs done"))
-    if sweep.failures:
-        from naokit.errors import NaokitError
-
-        raise NaokitError(f"{len(sweep.failures)} trial(s) failed, first: {sweep.failures[0]['key']}: "
-                          f"{sweep.failures[0]['error']}")
-    out = dict(zip([j.key for j in jobs], sweep.results, strict=True))
+    out, executor_info = run_trial_jobs(jobs, executor_from_args(a, len(jobs)), progress)
     getups, rows, split_rows = _getup_tables(a, out, a.seed, a.starts)
     also = [(first, _suffix(i), *_getup_tables(a, out, first, also_starts)) for i, first in enumerate(a.also_seed)]
     falls, frows = [], []
@@ -149,7 +139,7 @@ def run(a, progress) -> dict:
         "tuning_seeds": TUNING_SEEDS,
         "target_met": all(getups[k]["successes"] >= 0.9 * getups[k]["trials"] for k in ("front", "back") if k in getups)
         if any(k in getups for k in ("front", "back")) else None,
-        "getup": getups, "falls": falls, "executor": sweep.executor,
+        "getup": getups, "falls": falls, "executor": executor_info,
         **also_out,
         "tables": [
             {"name": "getup", "title": f"Get-up in MuJoCo ({a.realism} profile, held-out seeds {a.seed}..{a.seed + a.trials - 1})",

@@ -27,7 +27,6 @@ from __future__ import annotations
 import math
 import os
 import statistics
-import warnings
 
 from naokit import cli_common as cc
 from naokit.benchmark import run_script
@@ -136,8 +135,9 @@ def _tables(a, out: dict, first: int, suffix: str, what: str) -> tuple[list, lis
 
 
 def run(a, progress) -> dict:
-    from naokit.errors import InputError, NaokitError
-    from naokit.executor import executor_from_args, run_jobs
+    from naokit.errors import InputError
+    from naokit.executor import executor_from_args
+    from naokit.sim.getup import run_trial_jobs
 
     n = max(a.falls, a.walks)
     if a.tuning_seed and a.tuning_seed < a.seed + n and a.seed < a.tuning_seed + n:
@@ -149,20 +149,13 @@ def run(a, progress) -> dict:
     jobs = [Job(f"set{first}.{j.key}", j.fn, j.args, j.kwargs, j.seed) for first, _suf, _what in sets for j in _jobs(a, first)]
     progress(f"{len(jobs)} jobs on {len(sets)} seed set(s): {a.falls} pushed falls per direction x {len(VARIANTS)} "
              f"variants, {a.walks} walks in each of {len(WALK_CASES)} walk cases ...")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        sweep = run_jobs(jobs, executor_from_args(a, len(jobs)),
-                         progress=lambda done, total, failed, eta: progress(f"  {done}/{total} jobs done"))
-    if sweep.failures:
-        raise NaokitError(f"{len(sweep.failures)} trial(s) failed, first: {sweep.failures[0]['key']}: "
-                          f"{sweep.failures[0]['error']}")
-    results = dict(zip([j.key for j in jobs], sweep.results, strict=True))
+    results, executor_info = run_trial_jobs(jobs, executor_from_args(a, len(jobs)), progress)
     from naokit.motion.fall import PREDICT_RATE, PREDICT_S
 
     result = {"realism": a.realism, "scene_set": "pushed standing robots (25 N / 0.3 s); straight walks at 300/400 mm/s "
                                                  "from (-3, 3), at 300 mm/s with a 20 or 25 N / 0.1 s push",
               "tuning_seeds": TUNING_SEEDS, "guard": {"predict_s": PREDICT_S, "predict_rate": PREDICT_RATE},
-              "executor": sweep.executor, "tables": []}
+              "executor": executor_info, "tables": []}
     seeds = []
     for first, suffix, what in sets:
         out = {k.split(".", 1)[1]: v for k, v in results.items() if k.startswith(f"set{first}.")}

@@ -292,3 +292,21 @@ def fall_trial(direction: str, guarded: bool, seed: int, force_n: float = 25.0, 
     return FallTrial(direction, guarded, seed, guard.falls, before, soft if guarded else None, round(peak, 1),
                      None if speed is None else round(speed, 3), soft_lead if guarded else None,
                      lead(guard.fell_at), lead(guard.impact_stiffness_at))
+
+
+def run_trial_jobs(jobs: list, executor, progress) -> tuple[dict, dict]:
+    """Run the benchmarks' trial jobs (`trial_job`, `fall_job`, ... as `naokit.executor.Job`s) on
+    `executor`, reporting "done/total" through `progress`: ({job key: result}, the executor's
+    description). A failed trial is a `NaokitError` naming the first one (the others still ran)."""
+    import warnings
+
+    from naokit.errors import NaokitError
+    from naokit.executor import run_jobs
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the simulator's clamp warnings, counted by the trials
+        sweep = run_jobs(jobs, executor, progress=lambda done, total, failed, eta: progress(f"  {done}/{total} jobs done"))
+    if sweep.failures:
+        raise NaokitError(f"{len(sweep.failures)} trial(s) failed, first: {sweep.failures[0]['key']}: "
+                          f"{sweep.failures[0]['error']}")
+    return dict(zip([j.key for j in jobs], sweep.results, strict=True)), sweep.executor
