@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from naokit import cli_common as cc
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 
 SEEDS = list(range(201, 211))
 TUNING_SEEDS = (201, 202)
@@ -209,12 +209,5 @@ def run(args, progress) -> dict:
             "per_robot": rows, "tables": tables}
 
 
-def _text(res: dict) -> str:
-    lines = []
-    for t in res["tables"]:
-        lines += [t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"]), ""]
-    return "\n".join(lines)
-
-
 if __name__ == "__main__":
-    sys.exit(run_script(__doc__, _options, run, _text, seed_default=None))
+    sys.exit(run_script(__doc__, _options, run, tables_text, seed_default=None))

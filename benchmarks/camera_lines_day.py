@@ -33,7 +33,7 @@ import time
 from pathlib import Path
 
 from naokit import cli_common as cc
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 
 
 def _options(ap) -> None:
@@ -170,10 +170,5 @@ def run(args, progress) -> dict:
             "day_seeds": list(DAY_SEEDS), "tables": [table, summary]}
 
 
-def _text(res: dict) -> str:
-    return "\n\n".join("\n".join([t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"])])
-                       for t in res["tables"])
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, _options, run, _text, seed_default=None))
+    raise SystemExit(run_script(__doc__, _options, run, tables_text, seed_default=None))

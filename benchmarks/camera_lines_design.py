@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 
 VARIANTS = (
     ("bhuman5", "B-Human: 5 pans at one pitch per camera (bottom -0.25, top 0.38 rad)", None),
@@ -75,10 +75,5 @@ def run(args, progress) -> dict:
             "(1.5 m out from the goal-area corner), nominal chain (prediction)", "sweeps": raw, "tables": [table]}
 
 
-def _text(res: dict) -> str:
-    t = res["tables"][0]
-    return "\n".join([t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"])])
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, None, run, _text, seed_default=None))
+    raise SystemExit(run_script(__doc__, None, run, tables_text, seed_default=None))

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 from naokit.errors import InputError
 from naokit.executor import Job, add_executor_options, executor_from_args, run_jobs
 
@@ -118,14 +118,7 @@ def _options(p) -> None:
     add_executor_options(p)
 
 
-def _text(res: dict) -> str:
-    out = []
-    for t in res["tables"]:
-        out += [t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"]), ""]
-    return "\n".join(out)
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, _options, run, _text, seed_default=None))
+    raise SystemExit(run_script(__doc__, _options, run, tables_text, seed_default=None))
 
 

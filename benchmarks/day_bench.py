@@ -24,7 +24,7 @@ import time
 from pathlib import Path
 
 from naokit import cli_common as cc
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 
 
 def _options(ap) -> None:
@@ -89,10 +89,5 @@ def run(args, progress) -> dict:
             "realism": args.realism, "days": days, "tables": [table]}
 
 
-def _text(res: dict) -> str:
-    t = res["tables"][0]
-    return "\n".join([t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"])])
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, _options, run, _text, seed_default=None))
+    raise SystemExit(run_script(__doc__, _options, run, tables_text, seed_default=None))

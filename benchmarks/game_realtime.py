@@ -18,7 +18,7 @@ import platform
 import warnings
 
 from naokit import cli_common as cc
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 from naokit.errors import InputError
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -72,12 +72,5 @@ def run(a, progress) -> dict:
     }
 
 
-def text(result: dict) -> str:
-    t = result["tables"][0]
-    lines = [t["title"], " | ".join(t["columns"])]
-    lines += [" | ".join(str(v) for v in row) for row in t["rows"]]
-    return "\n".join(lines)
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, options, run, text, seed_default=1))
+    raise SystemExit(run_script(__doc__, options, run, tables_text, seed_default=1))

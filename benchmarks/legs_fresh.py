@@ -31,7 +31,7 @@ import time
 import numpy as np
 
 from naokit import cli_common as cc
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 from naokit.executor import Job, add_executor_options, executor_from_args, run_jobs
 
 # name -> (description, second-posture mode, clamp, reference)
@@ -161,12 +161,5 @@ def run(a, progress) -> dict:
             "tables": [summary, per]}
 
 
-def text(res: dict) -> str:
-    out = []
-    for t in res["tables"]:
-        out += [t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"]), ""]
-    return "\n".join(out)
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, options, run, text, seed_default=None))
+    raise SystemExit(run_script(__doc__, options, run, tables_text, seed_default=None))

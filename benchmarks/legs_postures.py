@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from legs_bench import one_robot  # noqa: E402  (the leg benchmark's per-robot run)
 from naokit import cli_common as cc  # noqa: E402
-from naokit.benchmark import run_script  # noqa: E402
+from naokit.benchmark import run_script, tables_text  # noqa: E402
 
 VARIANTS = {"sensors>currents/torso": "straight template only",
             "sensors>currents/torso+straight": "+ knee-bend sweeps, legs straight (equal-information control)",
@@ -77,10 +77,5 @@ def run(a, progress) -> dict:
             "robots": robots, "tables": [table]}
 
 
-def text(res: dict) -> str:
-    t = res["tables"][0]
-    return "\n".join([t["title"], " | ".join(t["columns"]), *(" | ".join(map(str, r)) for r in t["rows"])])
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, options, run, text, seed_default=None))
+    raise SystemExit(run_script(__doc__, options, run, tables_text, seed_default=None))

@@ -25,7 +25,7 @@ import os
 import statistics
 
 from naokit import cli_common as cc
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -186,12 +186,5 @@ def _getup_tables(a, out: dict, first: int, starts) -> tuple[dict, list, list]:
     return getups, rows, split_rows
 
 
-def text(result: dict) -> str:
-    out = []
-    for t in result["tables"]:
-        out += [t["title"], " | ".join(t["columns"])] + [" | ".join(str(v) for v in r) for r in t["rows"]] + [""]
-    return "\n".join(out)
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, options, run, text, seed_default=201))
+    raise SystemExit(run_script(__doc__, options, run, tables_text, seed_default=201))

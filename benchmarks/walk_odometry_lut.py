@@ -36,7 +36,7 @@ import statistics
 from pathlib import Path
 
 from naokit import cli_common as cc
-from naokit.benchmark import run_script
+from naokit.benchmark import run_script, tables_text
 from naokit.errors import InputError
 from naokit.executor import add_executor_options
 from naokit.sim.realism import add_arguments, context_from_args, from_args
@@ -345,12 +345,5 @@ def _main(a, progress) -> dict:
         return run_on_executor(a, a.runs * len(a.speeds), lambda ex: bench(a, ex, progress))
 
 
-def _text(res: dict) -> str:
-    out = []
-    for t in res["tables"]:
-        out += ["", t["title"], " | ".join(t["columns"])] + [" | ".join(str(v) for v in r) for r in t["rows"]]
-    return "\n".join(out[1:])
-
-
 if __name__ == "__main__":
-    raise SystemExit(run_script(__doc__, options, _main, _text))
+    raise SystemExit(run_script(__doc__, options, _main, tables_text))

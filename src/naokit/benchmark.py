@@ -14,7 +14,7 @@ A benchmark script is its docstring, its options and one call:
 `run_script` gives every benchmark the same `--json` and `--seed` options, validates the options
 at the boundary (one-line errors, exit 2, `{"error": ...}` with `--json`), hands a `progress`
 printer (stderr) to the run, and prints the result: strict JSON with `--json` (NaN -> null),
-else the text of `text(result)`.
+else the text of `text(result)` (by default `tables_text`: the result's `"tables"` as plain text).
 """
 
 from __future__ import annotations
@@ -35,9 +35,20 @@ def progress_printer(quiet: bool = False) -> Callable[[str], None]:
     return lambda message: print(message, file=sys.stderr, flush=True)
 
 
+def tables_text(result: dict) -> str:
+    """The `"tables"` of a benchmark result as plain text (per table: title, header, rows)."""
+    lines = []
+    for t in result.get("tables", []):
+        lines += [t["title"], " | ".join(t["columns"])]
+        for r in t["rows"]:
+            lines.append(" | ".join("-" if x is None else f"{x:g}" if isinstance(x, float) else str(x) for x in r))
+        lines.append("")
+    return "\n".join(lines).rstrip()
+
+
 def run_script(doc: str | None, add_options: Callable[[argparse.ArgumentParser], None] | None,
                run: Callable[[argparse.Namespace, Callable[[str], None]], Any],
-               text: Callable[[Any], str] | None = None, argv: list[str] | None = None,
+               text: Callable[[Any], str] | None = tables_text, argv: list[str] | None = None,
                seed_default: int | None = 1, prog: str | None = None) -> int:
     """Parse the options, run the benchmark, print its result; returns the exit status."""
     import os

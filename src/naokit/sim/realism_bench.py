@@ -10,7 +10,7 @@
   so resampling run indices keeps the pairs together.
 * `runs_for_halfwidth(...)`, `runs_for_power(...)` - how many runs a metric needs (a CI
   half-width shrinks as 1/sqrt(n); a two-sample comparison's power from the measured effect).
-* `tables_text(result)` - the plain-text form of a benchmark result's `"tables"`.
+* `tables_text(result)` - the plain-text form of a benchmark result's `"tables"` (`naokit.benchmark`).
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from naokit.benchmark import tables_text  # noqa: F401 (re-exported for the realism benchmarks)
 from naokit.errors import InputError
 from naokit.sim.realism import SOURCES, Realism, use
 
@@ -121,17 +122,6 @@ def runs_for_proportions(p1: float, p2: float, alpha: float = 0.05, power: float
     pm = 0.5 * (p1 + p2)
     num = za * math.sqrt(2 * pm * (1 - pm)) + zb * math.sqrt(p1 * (1 - p1) + p2 * (1 - p2))
     return int(math.ceil((num / abs(p1 - p2)) ** 2))
-
-
-def tables_text(result: dict) -> str:
-    """The `"tables"` of a benchmark result as plain text (title, header, rows)."""
-    lines = []
-    for t in result.get("tables", []):
-        lines += [t["title"], " | ".join(t["columns"])]
-        for r in t["rows"]:
-            lines.append(" | ".join("-" if x is None else f"{x:g}" if isinstance(x, float) else str(x) for x in r))
-        lines.append("")
-    return "\n".join(lines).rstrip()
 
 
 def runs_for_power_paired(effect_dz: float, alpha: float = 0.05, power: float = 0.8) -> int | None:
