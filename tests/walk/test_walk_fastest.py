@@ -36,7 +36,7 @@ def test_cli_rejects_a_bad_timeout(capsys):
 def test_fastest_walk_crosses_the_field_without_falling_at_its_request(capsys):
     """The default request (350 mm/s) crosses without a fall, not faster than the request (ground
     truth; the start ramp included; seed 7, not a benchmark seed). Walking the request within 5 %
-    is the next test (a known gap on the ideal robot since the swing timing)."""
+    is the next test."""
     assert main(["walk", "fastest", "--seed", "7", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert not out["fell"] and out["distance_m"] == pytest.approx(6.0)
@@ -47,13 +47,11 @@ def test_fastest_walk_crosses_the_field_without_falling_at_its_request(capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="known since the swing timing (2026-12-18): the ideal-profile robot "
-                   "(seed 7) crosses at ~320 mm/s, 8 % under the request - strideScaleX (0.91) was fitted to "
-                   "the plan's swing overshoot, the timed swing overshoots less and the stride feedback only "
-                   "shortens steps (the realistic benchmark robots walk within 5 %: results/walk_speed.json)")
 def test_fastest_walk_ideal_robot_walks_its_request(capsys):
     """The default request (350 mm/s) walked within 5 % on the ideal robot (seed 7; the start ramp
-    included)."""
+    included). An xfail from the swing timing until the speed requests' stride scale was re-fitted
+    on the ideal robot (`gait.strideScaleSpeeds` / `strideScaleValues`) and the start ramp shortened
+    (`gait.startRampTime` 0.3 s): it crossed at ~321 mm/s before."""
     assert main(["walk", "fastest", "--seed", "7", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert 0.95 * FASTEST_SPEED * 1000 < out["mean_speed_mm_s"] < 1.05 * FASTEST_SPEED * 1000

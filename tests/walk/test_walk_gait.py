@@ -6,7 +6,15 @@ import numpy as np
 import pytest
 from scipy.spatial import Delaunay
 
-from naokit.walk.footsteps import LEFT, RIGHT, Footstep, InfeasibleFootstep, Pose2D, check_footstep
+from naokit.walk.footsteps import (
+    LEFT,
+    RIGHT,
+    Footstep,
+    InfeasibleFootstep,
+    Pose2D,
+    check_footstep,
+    stride_scale_x,
+)
 from naokit.walk.gait import Gait, run_gait
 from naokit.walk.lipm import GRAVITY
 from naokit.walk.params import WalkParams
@@ -45,7 +53,7 @@ def test_walk_forward_speed_phases_and_stop():
     com = np.array(log.com)
     # steady state: the body advances 0.2 m/s
     speed = (com[-1, 0] - com[-201, 0]) / 2.0
-    assert speed == pytest.approx(0.2 * WalkParams().gait.strideScaleX, rel=0.03)
+    assert speed == pytest.approx(0.2 * stride_scale_x(WalkParams(), 0.2), rel=0.03)
     g.set_speed(0, 0, 0)
     log2 = run_gait(g, 300)
     assert log2.phase[-1] == "unlimitedDoubleSupport"
@@ -111,6 +119,26 @@ def test_sideways_walk_moves_left_without_crossing():
         assert rel.y >= p.limits.minFootSeparation - 1e-9
     y = g.body_pose().y
     assert 0.4 < y < 0.6  # ~6 s at 0.1 m/s minus start-up
+
+
+def test_sideways_trailing_step_is_planned_to_its_inward_scale():
+    """A sideways walk's trailing (inward) step from feet S apart lands footYDistance +
+    (1 - strideScaleYInward) (S - footYDistance) from the stance foot (analytic); the leading step
+    is the request's (2 vy T wider than footYDistance), and 1.0 closes to footYDistance exactly."""
+    from naokit.walk.footsteps import SpeedState, next_step_from_speed
+
+    for s_in in (1.0, 0.89, 0.7):
+        p = WalkParams()
+        p.gait.strideScaleYInward = s_in
+        fy, t, vy = p.report.footYDistance, p.report.stepDuration, 0.133
+        feet = {RIGHT: Pose2D(0.0, 0.0, 0.0), LEFT: Pose2D(0.0, fy, 0.0)}
+        lead = next_step_from_speed(LEFT, feet, SpeedState(vy=vy), p)  # moving left: the left foot leads
+        assert lead.pose.relative_to(feet[RIGHT]).y == pytest.approx(fy + 2 * vy * t, abs=1e-12)
+        feet[LEFT] = lead.pose
+        trail = next_step_from_speed(RIGHT, feet, SpeedState(vy=vy), p)
+        sep = feet[LEFT].relative_to(trail.pose).y
+        assert sep == pytest.approx(fy + (1.0 - s_in) * 2 * vy * t, abs=1e-12)
+        assert trail.pose.relative_to(feet[LEFT]).x == pytest.approx(0.0, abs=1e-12)
 
 
 def test_speed_request_is_clipped_and_reported():
@@ -218,7 +246,7 @@ def test_halt_stops_within_the_current_step_and_the_feet_come_together():
     run_gait(ramp, 300)
     assert g.standing and ramp.standing
     # after the current step (<= 0.066 m advance) only closing steps: the body moves at most
-    # one step plus half a closing step; the ramped stop walks further
+    # one step (as planned at 0.3 m/s: stride_scale_x) plus half a closing step; the ramped stop walks further
     halt_dist = plan_x(g) - x0
-    assert halt_dist < 0.3 * p.report.stepDuration * p.gait.strideScaleX * 1.5 + 1e-9
+    assert halt_dist < 0.3 * p.report.stepDuration * stride_scale_x(p, 0.3) * 1.5 + 1e-9
     assert plan_x(ramp) - x0 > halt_dist

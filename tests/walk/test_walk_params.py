@@ -42,3 +42,30 @@ def test_bad_files_name_the_field(tmp_path, text, match):
     with pytest.raises(InputError, match=match) as exc:
         load_params(f)
     assert "bad.toml" in str(exc.value)
+
+
+@pytest.mark.parametrize("text,match", [
+    ("[gait]\nstrideScaleSpeeds = [0.2, 0.4]\nstrideScaleValues = [0.9]\n", "one value per speed"),
+    ("[gait]\nstrideScaleSpeeds = [0.4, 0.2]\nstrideScaleValues = [0.9, 0.9]\n", "increasing"),
+    ("[gait]\nstrideScaleValues = [0.9, 3.0]\n", r"\[0.5, 1.5\]"),
+    ("[gait]\nstrideScaleYInward = 0.1\n", "gait.strideScaleYInward"),
+])
+def test_bad_stride_scale_tables_name_the_field(tmp_path, text, match):
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    with pytest.raises(InputError, match=match):
+        load_params(f)
+
+
+def test_stride_scale_is_the_table_interpolated_and_constant_beyond():
+    """stride_scale_x against hand-computed values; empty tables fall back to strideScaleX."""
+    from naokit.walk.footsteps import stride_scale_x
+
+    p = WalkParams()
+    p.gait.strideScaleSpeeds, p.gait.strideScaleValues = [0.2, 0.3, 0.4], [0.8, 0.9, 1.1]
+    assert stride_scale_x(p, 0.0) == pytest.approx(0.8)
+    assert stride_scale_x(p, 0.25) == pytest.approx(0.85)
+    assert stride_scale_x(p, 0.35) == pytest.approx(1.0)
+    assert stride_scale_x(p, 0.5) == pytest.approx(1.1)
+    p.gait.strideScaleSpeeds, p.gait.strideScaleValues = [], []
+    assert stride_scale_x(p, 0.35) == pytest.approx(p.gait.strideScaleX)

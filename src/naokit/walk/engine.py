@@ -48,7 +48,7 @@ from naokit.robot.kinematics import com_in_torso, pose_sole_to_torso, set_leg_an
 from naokit.robot.port import JOINT_INDEX, JOINT_NAMES, Robot
 from naokit.robot.postures import posture
 from naokit.units import wrap_angle
-from naokit.walk.footsteps import LEFT, RIGHT, Footstep, Pose2D, SpeedRequest
+from naokit.walk.footsteps import LEFT, RIGHT, Footstep, Pose2D, SpeedRequest, stride_scale_x
 from naokit.walk.gait import UNLIMITED_DOUBLE_SUPPORT, Gait, GaitFrame
 from naokit.walk.lateral_recovery import LateralRecovery
 from naokit.walk.odometry import Odometry, _rot_xy
@@ -403,7 +403,7 @@ class WalkingEngine:
         if self._delay_step != g.steps_taken:
             self._delay_step, self._delayed = g.steps_taken, 0.0
         tstep = p.report.stepDuration
-        length = g.speed.vx * tstep * p.gait.strideScaleX
+        length = g.speed.vx * tstep * stride_scale_x(p, g.speed.vx)
         cur = g.steps[0]
         if cur.t_lift <= g.t < cur.t_touch - b.captureMinRemaining and cur.abort is None:
             step, stance, redirect = cur, cur.support, True

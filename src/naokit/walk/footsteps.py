@@ -154,13 +154,29 @@ class SpeedState:
         return abs(self.vx) < 1e-9 and abs(self.vy) < 1e-9 and abs(self.vtheta) < 1e-9
 
 
+def stride_scale_x(params: WalkParams, vx: float) -> float:
+    """The planned/requested forward step ratio of a speed request walked at `vx` [m/s]:
+    `gait.strideScaleValues` at `gait.strideScaleSpeeds`, linear in between, constant beyond
+    (`gait.strideScaleX` when the table is empty)."""
+    g = params.gait
+    sp, sv = g.strideScaleSpeeds, g.strideScaleValues
+    if not sp:
+        return float(g.strideScaleX)
+    if vx <= sp[0]:
+        return float(sv[0])
+    for (v0, s0), (v1, s1) in zip(zip(sp, sv, strict=True), zip(sp[1:], sv[1:], strict=True), strict=False):
+        if vx <= v1:
+            return float(s0 + (s1 - s0) * (vx - v0) / (v1 - v0))
+    return float(sv[-1])
+
+
 def next_step_from_speed(swing: str, feet: dict[str, Pose2D], speed: SpeedState,
                          params: WalkParams, stride: float = 1.0) -> Footstep:
     """The footstep for `swing` that moves the body at `speed` for one step.
 
     The body pose of the step is the midpoint of the current feet advanced by one step of
     motion (lead-foot rule for vy and vtheta); the result is scaled back until feasible.
-    A forward step is `stride` x `gait.strideScaleX` as long as the speed asks for
+    A forward step is `stride` x `stride_scale_x` as long as the speed asks for
     (`stride`: the engine's stride feedback, `naokit.walk.stride_feedback`).
     """
     t = params.report.stepDuration
@@ -169,9 +185,14 @@ def next_step_from_speed(swing: str, feet: dict[str, Pose2D], speed: SpeedState,
     stance = feet[other(swing)]
     # the body frame is the stance foot moved half the foot distance inwards
     body = stance.compose(Pose2D(0.0, sign * half, 0.0))
+    sx = stride_scale_x(params, speed.vx) * stride
+    inward = 0.0  # the trailing step of a sideways walk: planned `strideScaleYInward` of its travel
+    if speed.vy * sign < 0:
+        sep = sign * feet[swing].relative_to(stance).y  # how far apart the feet are now (plan)
+        inward = sign * (1.0 - params.gait.strideScaleYInward) * max(0.0, sep - 2.0 * half)
     for scale in (1.0, 0.8, 0.6, 0.4, 0.2, 0.0):
-        dx = speed.vx * t * scale * (params.gait.strideScaleX * stride if speed.vx > 0 else 1.0)
-        dy = 2.0 * speed.vy * t * scale if speed.vy * sign > 0 else 0.0
+        dx = speed.vx * t * scale * (sx if speed.vx > 0 else 1.0)
+        dy = 2.0 * speed.vy * t * scale if speed.vy * sign > 0 else inward
         dth = 2.0 * speed.vtheta * t * scale if speed.vtheta * sign > 0 else 0.0
         # half of the motion happened during the previous step, half during this one
         target_body = body.compose(Pose2D(dx, dy, dth))

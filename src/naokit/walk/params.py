@@ -66,7 +66,16 @@ class GaitParams:
     comHeight: float = 0.26  # CoM height above the floor for the LIPM [m]
     stepHeight: float = 0.020  # peak swing-foot height [m]
     torsoPitch: float = 0.0  # forward lean of the torso [rad]
-    strideScaleX: float = 0.91  # planned forward step = request x this (the servos overshoot each step, see docs)
+    strideScaleX: float = 0.91  # queued footsteps (and speed requests without a table below): planned forward
+    # step = request x this (the servos overshoot each step, see docs)
+    # speed requests: the scale at walked forward speeds `strideScaleSpeeds` [m/s], linear in between and
+    # constant beyond (naokit.walk.footsteps.stride_scale_x); a least-squares line through the walked/planned
+    # step ratio of the ideal-profile robot with the swing timing at 100-400 mm/s (docs/walk.md); empty lists:
+    # `strideScaleX` at every speed (the previous engine)
+    strideScaleSpeeds: list[float] = field(default_factory=lambda: [0.20, 0.40])
+    strideScaleValues: list[float] = field(default_factory=lambda: [0.864, 0.975])
+    strideScaleYInward: float = 0.89  # sideways speed requests: the trailing (inward) step's planned travel
+    # = wanted x this (the swing leg overshoots inward at touch-down; docs/walk.md "sideways overshoot")
     queuedStrideGainX: float = 0.986  # queued footsteps: a forward step d [m] is planned as strideScaleX x
     queuedStrideOffsetX: float = 0.0041  # (d - offset) / gain (linear to 0 below 2 x offset); measured: 3 and
     # 6 cm queued steps walk 0.986 d + 4.1 mm with strideScaleX alone (realistic robot seeds 21-24, with the
@@ -84,7 +93,8 @@ class GaitParams:
     previewHorizon: float = 1.6  # [s]
     previewQe: float = 1.0  # weight of the ZMP error
     previewR: float = 1e-6  # weight of the jerk increment
-    startRampTime: float = 0.6  # ZMP reference ramp from the measured CoM to the first support [s]
+    startRampTime: float = 0.3  # ZMP reference ramp from the measured CoM to the first support [s] (0.6 before:
+    # the start from standing cost ~1 s against walking at the request; 0.3 s crossed tuning seeds 6000-6009 without a fall)
     stopSteps: int = 2  # steps to bring the feet together when stopping
 
 
@@ -216,11 +226,22 @@ def validate_params(p: WalkParams, where: str = "walk parameters") -> WalkParams
         ("gait.strideFeedbackSteps", p.gait.strideFeedbackSteps, 2, 40),
         ("gait.strideFeedbackGain", p.gait.strideFeedbackGain, 0.0, 1.0),
         ("gait.swingSpeedLimit", p.gait.swingSpeedLimit, 0.0, 2.0),
+        ("gait.strideScaleYInward", p.gait.strideScaleYInward, 0.5, 1.5),
         ("gait.previewHorizon", p.gait.previewHorizon, 0.3, 3.0),
         ("gait.startRampTime", p.gait.startRampTime, 0.05, 3.0),
         ("gait.queuedStrideGainX", p.gait.queuedStrideGainX, 0.5, 1.5),
         ("gait.queuedStrideOffsetX", p.gait.queuedStrideOffsetX, 0.0, 0.02),
     ]
+    sv, ss = p.gait.strideScaleSpeeds, p.gait.strideScaleValues
+    for name, v in (("gait.strideScaleSpeeds", sv), ("gait.strideScaleValues", ss)):
+        if not (isinstance(v, list) and all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)):
+            raise bad(name, "must be a list of finite numbers")
+    if len(sv) != len(ss):
+        raise bad("gait.strideScaleValues", f"needs one value per speed in gait.strideScaleSpeeds ({len(sv)})")
+    if any(b <= a for a, b in zip(sv, sv[1:], strict=False)) or any(x < 0 for x in sv):
+        raise bad("gait.strideScaleSpeeds", "must be >= 0 and increasing")
+    if not all(0.5 <= x <= 1.5 for x in ss):
+        raise bad("gait.strideScaleValues", "values must be in [0.5, 1.5]")
     for name, v, lo, hi in checks:
         if not (isinstance(v, (int, float)) and math.isfinite(v) and lo <= v <= hi):
             raise bad(name, f"= {v!r} must be in [{lo}, {hi}]")
