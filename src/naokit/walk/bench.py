@@ -30,7 +30,10 @@ FALL_CASES = [("forward 50 mm/s", 0.05, 0.0, 0.0), ("forward 100 mm/s", 0.10, 0.
               ("forward 250 mm/s", 0.25, 0.0, 0.0), ("forward 300 mm/s", 0.30, 0.0, 0.0),
               ("forward 350 mm/s", 0.35, 0.0, 0.0), ("forward 400 mm/s", 0.40, 0.0, 0.0),
               ("sideways 100 mm/s", 0.0, 0.10, 0.0), ("sideways 133 mm/s", 0.0, 0.133, 0.0),
-              ("turning 60 deg/s", 0.0, 0.0, math.radians(60.0)), ("turning 80 deg/s", 0.0, 0.0, math.radians(80.0))]
+              ("turning 60 deg/s", 0.0, 0.0, math.radians(60.0)), ("turning 80 deg/s", 0.0, 0.0, math.radians(80.0)),
+              ("400 mm/s with heading hold", 0.40, 0.0, 0.0)]
+# engine options of a case (group, field, value) on top of the defaults (`--case 'heading hold'`)
+CASE_PARAMS = {"400 mm/s with heading hold": (("balance", "headingHold", True),)}
 # the 2026 cases (350/400 mm/s, and sideways/turning raised by 4/3 like forward 300 -> 400)
 
 
@@ -38,12 +41,15 @@ def _machine() -> str:
     return f"{platform.machine()} {platform.python_implementation()} {platform.python_version()}"
 
 
-def _falls_run(vx, vy, vt, seconds, seed) -> tuple[bool, float, float, bool]:
+def _falls_run(vx, vy, vt, seconds, seed, options=()) -> tuple[bool, float, float, bool]:
     """One falls run (a job for naokit.executor): (fell, speed error [%], compute fraction, fell at a
-    goal post)."""
+    goal post); `options`: (group, field, value) engine options on top of the defaults."""
     from naokit.walk.run import walk_with_request
 
-    r = walk_with_request(vx, vy, vt, seconds, offsets="zero", seed=seed)
+    params = WalkParams()
+    for group, name, value in options:
+        setattr(getattr(params, group), name, value)
+    r = walk_with_request(vx, vy, vt, seconds, offsets="zero", seed=seed, params=params)
     return bool(r.fell), float(r.speed_error_pct), float(r.compute_median_ms / r.cycle_ms), bool(r.at_goal_post)
 
 
@@ -68,7 +74,8 @@ def bench_falls(runs: int = 20, seconds: float = 30.0, seed: int = 1, cases=None
     from naokit.executor import Job
 
     cases = list(cases or FALL_CASES)
-    jobs = [Job(f"{name}/{i}", _falls_run, (vx, vy, vt, seconds, seed * 1000 + i), seed=seed * 1000 + i)
+    jobs = [Job(f"{name}/{i}", _falls_run, (vx, vy, vt, seconds, seed * 1000 + i, CASE_PARAMS.get(name, ())),
+                seed=seed * 1000 + i)
             for name, vx, vy, vt in cases for i in range(runs)]
     results = _sweep(jobs, executor, "falls run")
     rows = []

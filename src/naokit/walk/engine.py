@@ -1,4 +1,5 @@
 """The walking engine against the `Robot` port: gait -> leg IK -> joint commands, every cycle.
+(Just over 500 lines: the cycle's steps are one state; each law lives in its own module.)
 
 `WalkingEngine(robot, params)` drives any `naokit.robot.port.Robot` (the MuJoCo simulator
 or a real-robot adapter) in its fixed control cycle `robot.dt`:
@@ -50,6 +51,7 @@ from naokit.robot.postures import posture
 from naokit.units import wrap_angle
 from naokit.walk.footsteps import LEFT, RIGHT, Footstep, Pose2D, SpeedRequest, stride_scale_x
 from naokit.walk.gait import UNLIMITED_DOUBLE_SUPPORT, Gait, GaitFrame
+from naokit.walk.heading_hold import HeadingHold
 from naokit.walk.lateral_recovery import LateralRecovery
 from naokit.walk.odometry import Odometry, _rot_xy
 from naokit.walk.params import WalkParams
@@ -115,6 +117,7 @@ class WalkingEngine:
         self._impulse_step = -10  # steps_taken at the last impulse recovery
         self.lateral = LateralRecovery()  # sideways push recovery (naokit.walk.lateral_recovery)
         self.stride = StrideFeedback.from_params(self.params)  # naokit.walk.stride_feedback
+        self.heading, self.request = HeadingHold.from_params(self.params), None  # naokit.walk.heading_hold
         self._lag_mean: float | None = None  # running mean of measured - planned CoM along the heading [m]
         self._com_meas = np.zeros(2)  # CoM from the measured joints and IMU, plan frame [m]
         self._vel_meas = np.zeros(2)  # its velocity over the stance foot (low-passed) [m/s]
@@ -201,6 +204,7 @@ class WalkingEngine:
         self.odometry = self.odometry.restarted()  # keeps the standstill gyro readings
         self.lateral = LateralRecovery()
         self.stride = StrideFeedback.from_params(self.params)
+        self.heading, self.request = HeadingHold.from_params(self.params), None
         self._gyro[:] = 0.0
         self._tilt_mean = None
         self._acc_mean = None
@@ -219,7 +223,8 @@ class WalkingEngine:
     def set_speed(self, vx: float, vy: float, vtheta: float) -> SpeedRequest:
         """Walk at (vx [m/s], vy [m/s], vtheta [rad/s]); clipped to the limits (see `.clipped`)."""
         self._require_started()
-        return self.gait.set_speed(vx, vy, vtheta)
+        self.request = self.gait.set_speed(vx, vy, vtheta)  # the user's (the heading hold walks its own turn)
+        return self.request
 
     def enqueue(self, steps: list[Footstep]) -> None:
         """Walk externally planned footsteps (the gait's command frame); infeasible ones raise
@@ -234,6 +239,7 @@ class WalkingEngine:
         """Stop at once, without the acceleration ramp of `stop()` (see `Gait.halt`)."""
         self._require_started()
         self.gait.halt()
+        self.request = None
 
     def _require_started(self) -> None:
         if self.gait is None:
@@ -269,6 +275,8 @@ class WalkingEngine:
         a = min(1.0, self.dt / max(p.balance.gyroFilterTime, 1e-6))
         self._gyro += a * (np.asarray(imu.gyro, dtype=float) - self._gyro)
 
+        if p.balance.headingHold:  # straight requests on the odometry's heading (naokit.walk.heading_hold)
+            self.heading.cycle(self)
         frame = g.tick()
         self._update_acceleration(imu)
         tilt = np.array([imu.angle_y, imu.angle_x])  # (pitch, roll)

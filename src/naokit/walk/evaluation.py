@@ -109,6 +109,9 @@ def walk_straight_once(robot, params: WalkParams, speed: float, distance: float,
     """One straight walk on a simulated robot already placed at its start; returns the run
     and whether the request was clipped. `speed` [m/s], `distance` [m]."""
     port = simio.calibrated(robot, calibration)
+    if params.balance.headingHold:  # the deviation of a straight request is what this measures
+        params = params.copy()
+        params.balance.headingHold = False
     engine = WalkingEngine(port, params)
     engine.start()
     gt0 = simio.true_torso_pose(robot)

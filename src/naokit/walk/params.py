@@ -22,7 +22,11 @@ Choices where the report is silent (written down here, as the report's engine is
   during the swing and overshoot at touch-down (measured with `naokit walk run`); 0.91
   brought the achieved speed within a few percent then; at 350 mm/s with 0.22 s steps realistic
   robots walked +7..+19 % fast with it, which the stride feedback (`strideFeedback`,
-  `naokit.walk.stride_feedback`) now corrects per robot. Sideways and turning steps are not scaled.
+  `naokit.walk.stride_feedback`) now corrects per robot. With the swing timing the overshoot falls
+  with speed, so speed requests use `strideScaleSpeeds` / `strideScaleValues` (a line fitted on the
+  ideal-profile robot, `benchmarks/walk_stride_fit.py`); `strideScaleX` stays the queued
+  footsteps' scale. Sideways: the trailing (inward) step is planned to `strideScaleYInward` of its
+  travel (the swing leg overshoots inwards at touch-down); turning steps are not scaled.
 - `stepDuration` [s] is one step (single + double support); the report's engine used
   0.4 .. 1.0 s, this engine defaults to 0.22 s: with 0.25 s the simulated NAO saturated at
   ~345 mm/s however fast it was asked to walk (10 cm steps slip), with 0.22 s it walks
@@ -176,6 +180,11 @@ class BalanceParams:
     lateralZmpIn: float = 0.02  # the stance sole holds the ZMP up to this far inside of its ankle [m]
     lateralZmpOut: float = 0.03  # ... and this far outside (NAO sole ~9 cm wide) [m]
     lateralMaxSeparation: float = 0.16  # widest capture step (feet apart sideways) [m]
+    # heading hold (naokit.walk.heading_hold): a straight request walked on the odometry's heading;
+    # off by default (the straight-walk evaluation measures the legs' calibration by the deviation)
+    headingHold: bool = False
+    headingHoldGain: float = 1.5  # [1/s] heading error -> turn rate (the Fastest Walk's own loop: 1.5)
+    headingHoldMaxRate: float = 0.3  # [rad/s]
 
 
 @dataclass
