@@ -30,12 +30,13 @@ def test_a_headline_follows_its_result_file(tmp_path):
     push = json.loads((res / "walk_push.json").read_text())
     table = next(t for t in push["tables"] if t["name"] == "push")
     j = table["columns"].index("all")
-    table["rows"][0][j] = "17/20"
+    new = "17/20" if table["rows"][0][j] != "17/20" else "16/20"  # a figure the committed file does not have
+    table["rows"][0][j] = new
     (res / "walk_push.json").write_text(json.dumps(push))
     assert _run("--results", str(res), "--check").returncode == 1
     assert _run("--results", str(res)).returncode == 0
     rows = json.loads((res / "headlines.json").read_text())["tables"][0]["rows"]
-    assert ["17/20 survived"] == [row[2] for row in rows if row[-1] == "results/walk_push.json"]
+    assert [f"{new} survived"] == [row[2] for row in rows if row[-1] == "results/walk_push.json"]
 
 
 def test_a_missing_result_file_is_one_clear_line(tmp_path):
