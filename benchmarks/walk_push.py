@@ -2,7 +2,7 @@
 executor (`--workers N`, `--ray [ADDRESS]`, see docs/scale-out.md); the simulated robot is
 `--realism realistic` unless told otherwise.
 
-Run: nice .venv/bin/python benchmarks/walk_push.py [--json] [--workers N] [options]
+Run: nice .venv/bin/python benchmarks/walk_push.py [--json] [--workers N] [--params FILE] [options]
 """
 
 from naokit import cli_common as cc
@@ -19,15 +19,20 @@ def options(ap) -> None:
     ap.add_argument("--speed", type=cc.nonneg_float("mm/s", 400), default=300.0, help="walking speed [mm/s]")
     ap.add_argument("--directions", choices=["all", "lateral"], default="all",
                     help="all: from the right, left, behind, front in turn; lateral: right and left")
+    ap.add_argument("--params", metavar="FILE", default=None,
+                    help="walk parameter TOML file the engine variants start from (default: the defaults)")
     add_executor_options(ap)
     add_arguments(ap, default="realistic")
 
 
 def run(a, progress) -> dict:
+    from naokit.walk.params import load_params
+
+    params = load_params(a.params)  # a bad file is its InputError before the trials
     with context_from_args(a):
         return run_on_executor(a, a.trials, lambda ex: bench_push(
             a.trials, a.force, a.duration, a.speed / 1000.0, seed=a.seed, progress=progress, executor=ex,
-            directions=a.directions))
+            directions=a.directions, params=params)) | ({"params_file": a.params} if a.params else {})
 
 
 if __name__ == "__main__":

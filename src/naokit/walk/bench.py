@@ -125,10 +125,12 @@ EARLY_TOUCHDOWN_ACCEL = 3.0  # [m/s^2] the early touch-down's variant (tuned on 
 
 
 def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1, speed: float = 0.30,
-               seed: int = 1, progress=None, executor=None, directions: str = "all") -> dict:
+               seed: int = 1, progress=None, executor=None, directions: str = "all",
+               params: WalkParams | None = None) -> dict:
     """Pushes at random gait phases (3.0-3.5 s after the request), the directions in turn
     (`directions`: "all" = right, left, behind, front; "lateral" = right, left); robot seeds
-    1000 x seed + k. `executor` (naokit.executor, default serial) runs the independent trials."""
+    1000 x seed + k. `executor` (naokit.executor, default serial) runs the independent trials.
+    `params`: the engine the variants start from (default: the defaults)."""
     dirs = PUSH_DIRECTIONS if directions == "all" else PUSH_DIRECTIONS[:2]
     rng = np.random.default_rng(seed)
     plan = [(3.0 + float(rng.uniform(0.0, 0.5)), dirs[i % len(dirs)], seed * 1000 + i) for i in range(trials)]
@@ -141,7 +143,7 @@ def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1,
 
     table = []
     for label, tilt_comp, step_adj, impulse, lateral in variants:
-        p = WalkParams()
+        p = (params or WalkParams()).copy()
         p.balance.stepAdjustment = step_adj
         p.balance.swingTiltCompensation = tilt_comp
         p.balance.impulseRecovery = impulse
