@@ -87,16 +87,17 @@ def test_tilt_capture_error_points_where_the_body_falls():
 @pytest.mark.slow
 def test_sideways_push_at_300_is_survived_with_the_lateral_recovery_and_not_without():
     """20 N / 0.1 s from the left on the MuJoCo NAO walking 300 mm/s (realistic, tuning robot
-    seed 4005 of the tuning sets 2000-2019/3000-3019/4000-4019; push 3.188 s after the request,
-    in a right double support). Without the lateral recovery it falls about 2 s after the push
-    (forwards, at full speed); with it the walk slows for four steps and goes on."""
+    seed 4005 of the tuning sets 2000-2019/3000-3019/4000-4019; push 3.25 s after the request -
+    3.188 s before the swing timing and the 0.6 -> 0.3 s start ramp, where that scenario no longer
+    fell without the recovery; re-found on the same seed with a search over push times 3.05-3.35 s).
+    Without the lateral recovery it falls; with it the walk slows for four steps and goes on."""
     from naokit.sim.realism import parse, use
     from naokit.walk.params import WalkParams
     from naokit.walk.run import walk_with_request
 
     def fell(params):
         with use(parse("realistic")):
-            return walk_with_request(0.3, 0.0, 0.0, 6.19, params=params, push_n=20.0, push_at_s=3.1882,
+            return walk_with_request(0.3, 0.0, 0.0, 6.25, params=params, push_n=20.0, push_at_s=3.25,
                                      push_duration_s=0.1, push_direction=-math.pi / 2, seed=4005).fell
 
     off = WalkParams()
