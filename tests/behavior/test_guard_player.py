@@ -3,7 +3,7 @@ owns (`Player.attach_engine` / `Player.motion_cycle`) the stop runs every contro
 IMU's angles and gyro and acts on the engine through `EngineStop` - the halt with the impulse
 pause - exactly as the guard benchmark's walk does.
 
-Truth: the MuJoCo NAO. The same pushed walk (tuning plan `--seed 2`, trial 2: robot seed 2002,
+Truth: the MuJoCo NAO. The same pushed walk (tuning plan `--seed 2`, trial 18: robot seed 2018,
 20 N / 0.1 s from behind at 300 mm/s; the engine alone falls from it) is walked once by the
 benchmark's loop and once by a Player's motion layer; the stop decisions of every cycle, the fall
 and where the torso ends must agree, and the Player's walk must survive the push.
@@ -22,7 +22,7 @@ from naokit.behavior.player import Player
 from naokit.behavior.world import MotionRequest, WorldState
 from naokit.sim.realism import parse, use
 
-TRIAL, SEED, FORCE, SPEED, SECONDS = 2, 2002, 20.0, 0.3, 6.0
+TRIAL, SEED, FORCE, SPEED, SECONDS = 18, 2018, 20.0, 0.3, 6.0
 
 
 def _push_time() -> float:
@@ -95,6 +95,7 @@ def test_attached_stop_halts_the_real_engine_pauses_its_impulse_recovery_and_ste
     bot.motion_cycle(_Imu(0.0, 0.0, 5.0, 0.0), 0.01, (0.3, 0.0, 0.0))
     assert bot.guard.stopped and eng.gait.request.vx == 0.0 and eng.gait.speed.vx == 0.0  # halted, no ramp
     assert eng.params.balance.impulseRecovery is False  # paused until the walk resumes
+    assert eng.params.balance.stepAdjustment is False  # so is the step adjustment (pause_step_adjustment)
     # a behaviour frame neither feeds nor releases the guard; its walk requests become stand
     bot.step(WorldState(time=0.02, angle_x=0.0, angle_y=0.0, gyro_x=0.0, gyro_y=0.0))
     assert bot.guard.stopped and bot.guard.filter(MotionRequest("walk_to", target=(1, 0, 0))).kind == "stand"
@@ -104,6 +105,7 @@ def test_attached_stop_halts_the_real_engine_pauses_its_impulse_recovery_and_ste
         bot.motion_cycle(_Imu(0.0, 0.0, 0.0, 0.0), t, (0.2, 0.0, 0.0))
     assert not bot.guard.stopped and eng.gait.request.vx == pytest.approx(0.2)
     assert eng.params.balance.impulseRecovery is True
+    assert eng.params.balance.stepAdjustment is True
 
 
 def test_motion_cycle_without_an_engine_is_an_error_and_nan_imu_stops():

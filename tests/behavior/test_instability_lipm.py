@@ -145,7 +145,8 @@ def test_guard_bench_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     cfg.write_text('[guard]\nstop_mode = "teleport"\n')
     for argv in (["--levels", "20@300,fast"], ["--levels", "20@300", "--headline", "30@300"],
                  ["--levels", "20@300,20@300"], ["--config", str(cfg)], ["--free-speeds", "300,nan"],
-                 ["--also-seed", "1"], ["--seed", "8", "--also-seed", "1", "--also-seed", "1"]):
+                 ["--also-seed", "1"], ["--seed", "8", "--also-seed", "1", "--also-seed", "1"],
+                 ["--seed", "8", "--also-seed", "1", "--also-trials", "0"], ["--also-free-trials", "-1"]):
         assert main(["behavior", "guard-bench", "--trials", "1", "--free-trials", "0", *argv]) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "Traceback" not in err, err

@@ -65,6 +65,10 @@ def register(sub) -> None:
     gb.add_argument("--also-seed", type=cc.seed, action="append", default=None, metavar="SEED",
                     help="a further robot seed set walked with the same levels and speeds, reported apart "
                     "(repeatable; the top-level figures stay --seed's)")
+    gb.add_argument("--also-trials", type=cc.positive_int(10**5), default=None,
+                    help="pushed walks per variant of each --also-seed set (default: --trials)")
+    gb.add_argument("--also-free-trials", type=cc.nonneg_int(10**5), default=None,
+                    help="undisturbed walks per variant of each --also-seed set (default: --free-trials)")
     gb.add_argument("--levels", default=None, help="push levels FORCE@SPEED (N@mm/s), comma-separated, every one "
                     "on the same scenarios (default: 20@<--speed>)")
     gb.add_argument("--headline", default=None, help="the push level of the top-level figures (default: the first)")
@@ -270,12 +274,17 @@ def _guard_bench(args) -> int:
     InstabilityGuard(cfg)  # a bad [guard] table is an InputError here, before any walk
     from naokit.executor import executor_from_args
 
-    executor = executor_from_args(args, 2 * (len(levels) * args.trials + len(free_speeds) * args.free_trials))
+    n_also = len(args.also_seed or [])
+    also_trials = args.trials if args.also_trials is None else args.also_trials
+    also_free = args.free_trials if args.also_free_trials is None else args.also_free_trials
+    executor = executor_from_args(args, 2 * (len(levels) * (args.trials + n_also * also_trials)
+                                             + len(free_speeds) * (args.free_trials + n_also * also_free)))
     try:
         res = run_guard_bench(trials=args.trials, seconds=args.seconds, seed=args.seed, out_dir=Path(args.out),
                               speed=args.speed / 1000.0, free_trials=args.free_trials, executor=executor,
                               levels=levels, headline=headline, free_speeds=free_speeds, cfg=cfg,
-                              also_seeds=args.also_seed,
+                              also_seeds=args.also_seed, also_trials=args.also_trials,
+                              also_free_trials=args.also_free_trials,
                               progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
     finally:
         executor.close()
@@ -284,7 +293,9 @@ def _guard_bench(args) -> int:
                    + (f" --levels {args.levels}" if args.levels else "") + (f" --headline {args.headline}" if args.headline else "")
                    + (f" --free-speeds {','.join(f'{v:g}' for v in args.free_speeds)}" if args.free_speeds else "")
                    + (f" --config {args.config}" if args.config else "")
-                   + "".join(f" --also-seed {sd}" for sd in args.also_seed or []))
+                   + "".join(f" --also-seed {sd}" for sd in args.also_seed or [])
+                   + (f" --also-trials {args.also_trials}" if args.also_trials is not None else "")
+                   + (f" --also-free-trials {args.also_free_trials}" if args.also_free_trials is not None else ""))
     _emit(dataclasses.asdict(res), args.json, res.text())
     return 0 if res.available else 1
 

@@ -111,6 +111,11 @@ class GuardConfig:
     # of the gyro through: undisturbed peaks 0.039-0.065 instead of 0.030-0.054; a push is seen
     # about 0.01 s later)
     hold_s: float = 1.0  # [s] stay stopped at least this long after the error fell below release
+    pause_step_adjustment: bool = True  # stop_mode "halt": the walking engine's IMU step adjustment
+    # (balance.stepAdjustment) is off while stopped, so the halt closes the feet and stands; with it
+    # on, it kept moving the closing steps, the halted robot stepped on the spot for seconds, rocking
+    # in pitch, and fell (tuning 20 N at 300 mm/s, seeds 2000-2119: 13 -> 4 falls with it on, 13 -> 0
+    # paused). False = the previous stop
 
 
 @dataclass

@@ -202,14 +202,17 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
                     speed: float = 0.3, cfg: GuardConfig | None = None, free_trials: int = 5,
                     force: float = PUSH_FORCE, progress=None, executor=None,
                     levels: list[tuple[float, float]] | None = None, headline: tuple[float, float] | None = None,
-                    free_speeds: list[float] | None = None, also_seeds: list[int] | None = None) -> GuardBenchResult:
+                    free_speeds: list[float] | None = None, also_seeds: list[int] | None = None,
+                    also_trials: int | None = None, also_free_trials: int | None = None) -> GuardBenchResult:
     """`levels` [(force N, speed m/s)] (default [(force, speed)]): every level walks the same
     scenarios (robot seeds, push times and directions), each without and with the guard;
     `headline` (default the first level) gives the top-level figures. `free_speeds` (default
     [speed]) are the undisturbed walks' speeds. `executor` (naokit.executor, default serial) runs
     the independent walks; the results do not depend on it (each walk is seeded). `also_seeds`:
     further seed sets walked with the same levels and speeds, each reported apart (`also`, and
-    their own rows in the levels, timing and speed tables); the top-level figures are `seed`'s."""
+    their own rows in the levels, timing and speed tables), with `also_trials` pushed and
+    `also_free_trials` undisturbed walks (default `trials`, `free_trials`); the top-level figures
+    are `seed`'s."""
     from naokit.executor import Job
     from naokit.walk.bench import _sweep
 
@@ -294,8 +297,9 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
     for sd in also_seeds or []:
         if sd == seed:
             raise InputError(f"seed set {sd} is given twice")
-        sub = run_guard_bench(trials, seconds, sd, None, speed, cfg, free_trials, force, progress, executor, levels,
-                              headline, free_speeds)
+        sub = run_guard_bench(trials if also_trials is None else also_trials, seconds, sd, None, speed, cfg,
+                              free_trials if also_free_trials is None else also_free_trials, force, progress, executor,
+                              levels, headline, free_speeds)
         sub.tables, sub.guard = [], {}  # the top level has them
         res.also.append(sub)
     res.tables = _tables(res)

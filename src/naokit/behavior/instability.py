@@ -26,7 +26,9 @@ at once, `WalkingEngine.halt()`: the step in progress is finished and the feet a
 together; a decelerating stop keeps stepping forward into the push), with the engine's impulse
 push recovery paused until the walk resumes (`halt_pauses_impulse`, default on: the halt's own
 deceleration looks like a frontal push to it, and its backward capture steps tipped the stopping
-robot over backwards), ``stand`` (a zero walk request, decelerating at the engine's
+robot over backwards), and the engine's IMU step adjustment paused as well (`pause_step_adjustment`,
+default on: it kept moving the closing steps, so the halted robot stepped on the spot for seconds,
+rocking in pitch, instead of standing), ``stand`` (a zero walk request, decelerating at the engine's
 `limits.maxAccX`), ``step_in_place`` or ``slow`` (the walked speed drops at once to
 `slow_speed`, the walk goes on). `filter` turns the behaviour's walk request into the stop request while the
 guard is active; it never changes the behaviour's state, and the behaviour resumes afterwards.
@@ -200,7 +202,9 @@ class EngineStop:
 
     On a new stop: ``halt`` -> `engine.halt()`, the impulse push recovery paused until the walk
     resumes (`halt_pauses_impulse`, when the walked speed at the stop is at most
-    `pause_max_speed`), the engine then standing or stepping on the spot (`halt_steps_in_place`);
+    `pause_max_speed`), the step adjustment paused (`pause_step_adjustment`, at the same speeds), the engine then
+    standing or stepping on the spot (`halt_steps_in_place`); both recoveries are back on when the
+    walk resumes;
     ``slow`` -> the walked speed drops at once to `slow_speed`; ``stand`` / ``step_in_place``
     change the walk request only. While stopped the request is the stop's; on resume the caller's
     request again. `active = False` feeds the guard but never acts (the benchmark's walk without
@@ -211,6 +215,7 @@ class EngineStop:
         self.walking = True
         self._last: tuple[float, float, float] | None = None  # the request last given to the engine
         self._impulse_on = bool(engine.params.balance.impulseRecovery)
+        self._adjust_on = bool(engine.params.balance.stepAdjustment)
 
     def cycle(self, imu, time: float, request: tuple[float, float, float]) -> GuardSample:
         """Feed one IMU reading (`angle_x`, `angle_y`, `gyro`) at `time` [s] with the caller's walk
@@ -229,8 +234,11 @@ class EngineStop:
         if self.guard.new_stop:
             if cfg.stop_mode == "halt":
                 eng.halt()
-                if cfg.halt_pauses_impulse and walked is not None and walked <= cfg.pause_max_speed:
+                slow = walked is not None and walked <= cfg.pause_max_speed
+                if cfg.halt_pauses_impulse and slow:
                     eng.params.balance.impulseRecovery = False  # the halt's deceleration is no frontal push
+                if cfg.pause_step_adjustment and slow:
+                    eng.params.balance.stepAdjustment = False  # it kept moving the closing steps
                 if cfg.halt_steps_in_place:
                     eng.set_speed(STEP_IN_PLACE_SPEED, 0.0, 0.0)
             elif cfg.stop_mode == "slow":  # the walked speed drops at once (Gait.reduce_speed)
@@ -242,6 +250,7 @@ class EngineStop:
         if want != self.walking:
             if want:
                 eng.params.balance.impulseRecovery = self._impulse_on
+                eng.params.balance.stepAdjustment = self._adjust_on
             elif cfg.stop_mode == "slow":
                 k = min(1.0, cfg.slow_speed / max(math.hypot(request[0], request[1]), 1e-9))
                 eng.set_speed(request[0] * k, request[1] * k, request[2] * k)
