@@ -24,7 +24,7 @@ from naokit.sim.realism import parse, use
 
 pytestmark = pytest.mark.slow
 
-TRIAL = 72  # robot seed 2072, pushed from the right
+TRIAL = 24  # robot seed 2024, pushed from the right
 
 
 def _push_time(k: int) -> float:

@@ -3,7 +3,7 @@ owns (`Player.attach_engine` / `Player.motion_cycle`) the stop runs every contro
 IMU's angles and gyro and acts on the engine through `EngineStop` - the halt with the impulse
 pause - exactly as the guard benchmark's walk does.
 
-Truth: the MuJoCo NAO. The same pushed walk (tuning plan `--seed 2`, trial 18: robot seed 2018,
+Truth: the MuJoCo NAO. The same pushed walk (tuning plan `--seed 2`, trial 22: robot seed 2022,
 20 N / 0.1 s from behind at 300 mm/s; the engine alone falls from it) is walked once by the
 benchmark's loop and once by a Player's motion layer; the stop decisions of every cycle, the fall
 and where the torso ends must agree, and the Player's walk must survive the push.
@@ -22,7 +22,7 @@ from naokit.behavior.player import Player
 from naokit.behavior.world import MotionRequest, WorldState
 from naokit.sim.realism import parse, use
 
-TRIAL, SEED, FORCE, SPEED, SECONDS = 18, 2018, 20.0, 0.3, 6.0
+TRIAL, SEED, FORCE, SPEED, SECONDS = 22, 2022, 20.0, 0.3, 6.0
 
 
 def _push_time() -> float:

@@ -2,7 +2,7 @@
 survived with the stop (default guard config), on a tuning seed of the guard benchmark.
 
 Truth is the physics: the same robot seed, push (20 N / 0.1 s from behind while walking
-300 mm/s, the push time of the benchmark's tuning plan `--seed 2`, trial 18) walked twice,
+300 mm/s, the push time of the benchmark's tuning plan `--seed 2`, trial 22) walked twice,
 without and with the stop; a fall is the simulator's torso tilt. Tuning seeds 2000-2039 are
 not the benchmark's held-out seeds (1000-1039, 3000-3039). Also pins the interplay with the
 engine's impulse push recovery: with the halt alone (the impulse recovery reading the halt's
@@ -37,11 +37,11 @@ def _walk(trial: int, use_guard: bool, cfg: GuardConfig):
 
 
 def test_a_push_the_engine_alone_falls_from_is_survived_with_the_stop():
-    # trial 18: robot seed 2018, pushed from behind; the engine alone falls about 1.4 s later (trial 2
-    # was this test's walk until the engine's later changes, trial 38 before its stride feedback: the
-    # engine alone now survives 2002, and 2038 falls with the previous stop only)
-    fell_without, *_ = _walk(18, False, GuardConfig())
-    fell_with, _, stops, _ = _walk(18, True, GuardConfig())
+    # trial 22: robot seed 2022, pushed from behind; the engine alone falls (trials 2, 18 and, before
+    # the engine's stride feedback, 38 were this test's walk: the walking engine's later changes made
+    # the engine alone survive them)
+    fell_without, *_ = _walk(22, False, GuardConfig())
+    fell_with, _, stops, _ = _walk(22, True, GuardConfig())
     assert fell_without
     assert not fell_with and stops >= 1
 

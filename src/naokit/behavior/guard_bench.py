@@ -15,9 +15,10 @@ Push levels (`levels`, force @ walking speed) walk the same scenarios (robot see
 and directions); each level is reported apart, the `headline` level gives the top-level figures.
 Robot seeds: `seed * 1000 + k` for the pushed trials (push times from rng(seed)),
 `seed * 1000 + 500 + k` for the undisturbed ones. Tuning seeds of the current defaults: `seed = 2`
-(2000-2039 pushed at 20 and 25 N / 300 mm/s and 20 N / 350 mm/s, 2500-2509 undisturbed at
-350 mm/s) and, for the thresholds, realistic walks with robot seeds 301-312; held out: `seed = 8`
-(the fresh set of the final measurement) and `seed = 1` (the default; looked at in several
+(2000-2119 pushed at 20 N / 300 mm/s, 2000-2039 at 25 N / 300 mm/s and 20 N / 350 mm/s,
+2500-2509 undisturbed at 350 mm/s) and, for the thresholds, realistic walks with robot seeds
+301-312; held out: `seed = 9` (9000-9079 / 9500-9519, the fresh set of the final measurement),
+`seed = 8` (the previous session's fresh set) and `seed = 1` (the default; looked at in several
 earlier measurements). The walk is driven through `instability.EngineStop`, the Player's stop. A fall ends that walk (counted). The simulated robot follows the command's realism
 (`naokit behavior guard-bench --realism`, default realistic).
 """
