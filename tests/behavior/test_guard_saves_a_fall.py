@@ -6,7 +6,8 @@ Truth is the physics: the same robot seed, push (20 N / 0.1 s from behind while 
 without and with the stop; a fall is the simulator's torso tilt. Tuning seeds 2000-2039 are
 not the benchmark's held-out seeds (1000-1039, 3000-3039). Also pins the interplay with the
 engine's impulse push recovery: with the halt alone (the impulse recovery reading the halt's
-own deceleration as a frontal push) the same walk falls backwards.
+own deceleration as a frontal push) a tuning walk (trial 1, from the left) falls that the paused
+recovery survives.
 """
 
 from __future__ import annotations
@@ -29,9 +30,9 @@ def _push_time(seed: int, k: int) -> float:
     return [3.0 + float(rng.uniform(0.0, 0.5)) for _ in range(k + 1)][k]
 
 
-def _walk(trial: int, use_guard: bool, cfg: GuardConfig):
+def _walk(trial: int, use_guard: bool, cfg: GuardConfig, side: str = "from behind"):
     name, direction = DIRECTIONS[trial % 4]
-    assert name == "from behind"
+    assert name == side
     with use(parse("realistic")):
         return _walk_once(20.0, direction, _push_time(2, trial), use_guard, 2000 + trial, 6.0, 0.3, cfg)
 
@@ -47,8 +48,10 @@ def test_a_push_the_engine_alone_falls_from_is_survived_with_the_stop():
 
 
 def test_halt_with_the_impulse_recovery_on_falls_where_the_paused_one_stands():
-    # trial 14 (seed 2014, from behind): the halt's deceleration fires the engine's impulse
-    # recovery, which adds backward steps under a body that is already stopping
-    fell_paused, *_ = _walk(14, True, GuardConfig())
-    fell_both, *_ = _walk(14, True, dataclasses.replace(GuardConfig(), halt_pauses_impulse=False))
+    # trial 1 (seed 2001, pushed from the left): with the impulse recovery on during the halt it falls,
+    # paused it stands (the mechanism, traced on trial 14 with an earlier engine: the recovery reads
+    # the halt's own deceleration as a frontal push and adds backward steps under a body that is
+    # already stopping; on today's engine trial 14 survives either way)
+    fell_paused, *_ = _walk(1, True, GuardConfig(), "from the left")
+    fell_both, *_ = _walk(1, True, dataclasses.replace(GuardConfig(), halt_pauses_impulse=False), "from the left")
     assert not fell_paused and fell_both
