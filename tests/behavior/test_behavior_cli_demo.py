@@ -95,5 +95,6 @@ def test_guard_bench_runs_on_simulator(tmp_path):
     assert res.available and [r.direction for r in res.rows] == ["from the right", "from the left"]
     assert res.trials == 2 and res.falls_without == sum(r.falls_without for r in res.rows)
     assert res.free_falls_without == 0 and res.speed_without > 0.2  # an undisturbed 300 mm/s walk
-    assert res.tables[0]["rows"][-1][:4] == ["all", 2, res.falls_without, res.falls_with]
+    pushes = next(t for t in res.tables if t["name"] == "pushes")  # the headline level per direction
+    assert pushes["rows"][-1][:4] == ["all", 2, res.falls_without, res.falls_with]
     assert (tmp_path / "guard_trace.png").exists()

@@ -3,10 +3,12 @@ drift, quantisation, backlash, turf): the default thresholds must not fire on an
 walk and must fire after a real 20 N lateral push. Truth is the scenario itself (no push / a
 push injected into the physics), not the detector's own model.
 
-Robot seed 303 is one of the guard's tuning seeds (301-312, docs/behavior.md): the benchmark's
-held-out seeds (1000+) are not used here. The thresholds tuned on ideal walks (0.04 m forward,
-0.02 s rate filter) fired on this very walk: the walk's own pitch rocking under realism peaks
-at about 0.05 m there - the regression this test pins.
+Robot seeds 303 (the push) and 305 (the undisturbed walk) are guard tuning seeds (301-312,
+docs/behavior.md): the benchmark's held-out seeds (1000+) are not used here. The thresholds tuned
+on ideal walks (0.04 m forward, 0.02 s rate filter) fire on the undisturbed walk: the walk's own
+pitch rocking under realism - the regression this test pins. (It was seed 303 for both until the
+stride scales were re-fitted; 303's walk no longer rocks enough for the old thresholds, 305's
+does: a scan of 301-312.)
 """
 
 from __future__ import annotations
@@ -22,13 +24,14 @@ from naokit.sim.realism import parse, use
 
 pytestmark = pytest.mark.slow
 
-SEED = 303
+SEED = 303  # the pushed walk
+QUIET_SEED = 305  # the undisturbed walk
 
 
 def _walk(cfg: GuardConfig, push: bool):
     with use(parse("realistic")):
-        return _walk_once(20.0 if push else 0.0, -math.pi / 2, 3.2 if push else math.inf, True, SEED, 5.0, 0.3, cfg,
-                          record=True)
+        return _walk_once(20.0 if push else 0.0, -math.pi / 2, 3.2 if push else math.inf, True,
+                          SEED if push else QUIET_SEED, 5.0, 0.3, cfg, record=True)
 
 
 def test_default_guard_quiet_on_an_undisturbed_realistic_walk_where_the_ideal_tuning_fired():
