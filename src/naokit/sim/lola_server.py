@@ -222,11 +222,28 @@ class LolaSimServer:
             if why:
                 self._log(why)
 
+    def _drain_client(self, max_reads: int = 8) -> None:
+        """Read what the connected client has queued (without waiting): a client that has just
+        left may still have its last command and then its end of stream queued, and only the
+        read after the command sees that it is gone."""
+        for _ in range(max_reads):
+            if self._client is None:
+                return
+            try:
+                ready, _, _ = select.select([self._client], [], [], 0.0)
+            except (OSError, ValueError):
+                return
+            if not ready:
+                return
+            self._read_client()
+
     def _accept(self) -> None:
         try:
             conn, _ = self._listener.accept()
         except OSError:
             return
+        if self._client is not None:
+            self._drain_client()  # the previous client may have left a moment ago
         if self._client is not None:
             self.stats.refused_clients += 1
             self._log("refused a second client: LoLA serves one client at a time")
