@@ -55,6 +55,25 @@ def test_game_demo_three_players(tmp_path):
     assert sum(res.team_messages_sent) < 3 * 30 * 2 / 2
 
 
+@pytest.mark.parametrize("rules, version", [("hsl2026", 19), ("spl2025", 18)])
+def test_game_speaks_the_leagues_gamecontroller_by_default(tmp_path, rules, version):
+    """Without --gc-version the stand-in sends the version of the league whose team-message rules
+    the config names (HSL 2026: 19, 198-byte packets; SPL 2025: 18, 118 bytes), and every robot
+    accepts every packet of it (the receivers check the header's version and length)."""
+    from naokit.behavior.config import BehaviorConfig
+    from naokit.net import gamecontrol as gc
+    from naokit.net.gc_versions import version_for_league
+
+    assert version_for_league(rules) == version
+    cfg = BehaviorConfig()
+    cfg.team.message_rules = rules
+    res = run_game(players=2, seconds=16.0, seed=2, out_dir=tmp_path, gc_port=_port(), return_port=_port(),
+                   team_port_override=_port(), render=False, cfg=cfg)
+    assert res.gc_version == version and gc.LAYOUTS[version].size == (198 if version == 19 else 118)
+    assert res.gc_packets_sent > 0 and all(n == res.gc_packets_sent for n in res.gc_packets_received)
+    assert version_for_league("hsl2026-small") == 19 and version_for_league("spl2025") == 18
+
+
 def test_game_cli_bad_players():
     assert main(["game", "--players", "9"]) == 2
 

@@ -26,6 +26,7 @@ def test_a_short_physics_game_reports_robots_and_realtime(tmp_path, capsys):
     assert d["gc_packets_sent"] == 6 and d["gc_packets_received"] == [6]  # real UDP packets every 0.5 s
     assert d["return_packets_received"] >= 2  # the player's return data (once a second) arrived
     assert len(d["per_robot"]) == 2 and d["falls"] == 0 and d["engine_stop"] is False
+    assert d["gc_version"] == 19  # the hsl2026-small field's league: the HSL GameController's version
     assert json.loads((tmp_path / "world_game.json").read_text())["robots"] == 2
 
 

@@ -100,7 +100,9 @@ def register(sub) -> None:
                    help="with --opponents: the own players' engines run under the Player's instability stop every "
                         "control cycle (the guard-bench's halt); default: the stop on the behaviour frame's angles, "
                         "a stand request (fewer falls in these games, docs/behavior.md)")
-    g.add_argument("--gc-version", type=cc.int_range(12, 19), default=18, help="RoboCupGameControlData version 12-19 (default: 18)")
+    g.add_argument("--gc-version", type=cc.int_range(12, 19), default=None,
+                   help="RoboCupGameControlData version 12-19 (default: the league's - 19 for the HSL 2026 "
+                        "field and team-message rules, 18 for spl2025)")
     g.add_argument("--gc-port", type=cc.port, default=3838, help="GameController data port (default: 3838)")
     g.add_argument("--return-port", type=cc.port, default=3939, help="GameController return port (default: 3939)")
     g.add_argument("--team", type=cc.int_range(0, 255), default=5, help="own team number; team messages on 10000+team (default: 5)")

@@ -31,6 +31,7 @@ from naokit.behavior.world import WorldState, no_buttons
 from naokit.errors import InputError
 from naokit.fileio import atomic_write_bytes, atomic_write_json, save_figure_png
 from naokit.net import gamecontrol as gc
+from naokit.net.gc_versions import version_for_league
 from naokit.net.teammsg import team_port
 from naokit.net.udp import GameControllerReceiver, TeamChannel, UdpEndpoint
 from naokit.plan.walkmodel import ControllerParams, WalkLimits, WalkState, step_towards, waypoints
@@ -96,16 +97,17 @@ def gc_packet(gc_version: int, team: int, opponent_team: int, t: float, seconds:
 
 
 def run_game(players: int = 3, seconds: float = 60.0, seed: int = 1, out_dir: str | Path = "out/game",
-             gc_version: int = 18, team: int = 5, opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
+             gc_version: int | None = None, team: int = 5, opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
              return_port: int = gc.GAMECONTROLLER_RETURN_PORT, team_port_override: int | None = None,
              penalty_at: float = 25.0, render: bool = True, cfg: BehaviorConfig | None = None) -> GameDemoResult:
     if not 1 <= players <= 5:
         raise InputError(f"--players must be 1..5 on the walk-time model (1..7 with --opponents), got {players}")
+    cfg = cfg or BehaviorConfig()
+    gc_version = version_for_league(cfg.team.message_rules) if gc_version is None else gc_version
     if gc_version not in gc.LAYOUTS:
         raise InputError(f"--gc-version must be one of {list(gc.SUPPORTED_VERSIONS)}")
     if seconds < 15:
         raise InputError("--seconds must be at least 15 (initial, ready and set take 12 s)")
-    cfg = cfg or BehaviorConfig()
     rng = np.random.default_rng(seed)
     out = Path(out_dir)
     lim, ctl = WalkLimits.from_walking_engine(), ControllerParams(dt=DT)

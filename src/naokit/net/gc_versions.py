@@ -99,6 +99,14 @@ COMPETITION_TYPE_ALIASES = {(15, 1): "shared_autonomy", (18, 1): "shared_autonom
 RETURN_VERSION_FOR = {12: 3, 13: 3, 14: 4, 15: 4, 16: 4, 17: 4, 18: 4, 19: 4}
 
 
+def version_for_league(league: str) -> int:
+    """The RoboCupGameControlData version the league's current GameController sends: 18 for the
+    SPL (its 2025 GameController3; a name starting with "spl": "spl2025", the spl2025 field), 19
+    for the 2026 Humanoid Soccer League ("hsl2026", "hsl2026-small" and anything else - the
+    league NAO teams play in since 2026)."""
+    return 18 if str(league).strip().lower().startswith("spl") else 19
+
+
 def name(version: int, kind: str, code: int | None) -> str | None:
     """The header's name of `code` for field `kind` in `version`; "unknown(N)" for a code the
     header does not define; None for a field the version does not have."""

@@ -48,6 +48,7 @@ from naokit.motion.fall import FallGuard
 from naokit.motion.getup import GetUp
 from naokit.motion.keyframes import KeyFrame, KeyframePlayer
 from naokit.net import gamecontrol as gc
+from naokit.net.gc_versions import version_for_league
 from naokit.net.teammsg import team_port
 from naokit.net.udp import GameControllerReceiver, TeamChannel, UdpEndpoint
 from naokit.plan.walkmodel import ControllerParams, WalkLimits, WalkState, step_towards, waypoints
@@ -97,6 +98,7 @@ class WorldGameResult:
     per_robot: list[RobotStats] = field(default_factory=list)
     summary: str = ""
     engine_stop: bool = False  # the own engines ran under the Players' stop (`--engine-stop`)
+    gc_version: int = 19  # the RoboCupGameControlData version the stand-in sent
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -194,7 +196,7 @@ def _speed_towards(body: _Body, pose, target, obstacles, lim: WalkLimits, ctl: C
 
 
 def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, field_name: str | None = None,
-                   seed: int = 1, control_dt: float = 0.02, gc_version: int = 18, team: int = 5,
+                   seed: int = 1, control_dt: float = 0.02, gc_version: int | None = None, team: int = 5,
                    opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
                    return_port: int = gc.GAMECONTROLLER_RETURN_PORT, cfg: BehaviorConfig | None = None,
                    progress=None, engine_stop: bool = False) -> WorldGameResult:
@@ -204,9 +206,10 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
         raise InputError(f"--opponents must be 0..{MAX_PLAYERS}, got {opponents}")
     if not (math.isfinite(seconds) and 0 < seconds <= 3600):
         raise InputError(f"--seconds must be in (0, 3600], got {seconds}")
+    fld = load_field(field_name) if field_name else load_field("hsl2026-small")
+    gc_version = version_for_league(fld.name) if gc_version is None else gc_version  # the field's league
     if gc_version not in gc.LAYOUTS:
         raise InputError(f"--gc-version must be one of {list(gc.SUPPORTED_VERSIONS)}")
-    fld = load_field(field_name) if field_name else load_field("hsl2026-small")
     cfg = cfg or BehaviorConfig()
     rng = np.random.default_rng([seed, 31])
     t_setup = time.perf_counter()
@@ -321,7 +324,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
         round(sum(b.engine_cpu + float(sum(b.engine.compute_times)) for b in bodies) / cpu, 3),
         round(contact_cycles * world.dt, 2), len(pairs_seen),
         gc_sent, [r.stats.accepted for r in rx], returns, [c.sent for c in chans], states_seen, stats)
-    res.engine_stop = engine_stop
+    res.engine_stop, res.gc_version = engine_stop, gc_version
     res.summary = (f"{players} v {opponents} in one MuJoCo world ({fld.name}), {sim:.0f} s simulated: "
                    f"real-time factor {res.realtime_factor:.2f}x wall, {res.cpu_realtime_factor:.2f}x per CPU second; "
                    f"goals {goals[0]}:{goals[1]}, kicks {kicks}, falls {res.falls}, get-ups {res.getups}, "
