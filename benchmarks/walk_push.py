@@ -21,18 +21,30 @@ def options(ap) -> None:
                     help="all: from the right, left, behind, front in turn; lateral: right and left")
     ap.add_argument("--params", metavar="FILE", default=None,
                     help="walk parameter TOML file the engine variants start from (default: the defaults)")
+    ap.add_argument("--variants", choices=["all", "default"], default="all",
+                    help="all: the default engine and the three earlier ones on the same pushes; default: it alone")
+    ap.add_argument("--also-seed", type=cc.seed, action="append", default=None, metavar="SEED",
+                    help="a further seed set (robot seeds 1000 x SEED + k) for the default engine alone; repeatable")
+    ap.add_argument("--also-trials", type=cc.positive_int(10000), default=None,
+                    help="pushes per --also-seed set (default: --trials)")
     add_executor_options(ap)
     add_arguments(ap, default="realistic")
 
 
 def run(a, progress) -> dict:
+    from naokit.errors import InputError
     from naokit.walk.params import load_params
 
     params = load_params(a.params)  # a bad file is its InputError before the trials
+    also = a.also_seed or []
+    if a.seed in also or len(set(also)) < len(also):
+        raise InputError("--also-seed: each seed set once, and not --seed's")
+    n_jobs = a.trials * (4 if a.variants == "all" else 1) + len(also) * (a.also_trials or a.trials)
     with context_from_args(a):
-        return run_on_executor(a, a.trials, lambda ex: bench_push(
+        return run_on_executor(a, n_jobs, lambda ex: bench_push(
             a.trials, a.force, a.duration, a.speed / 1000.0, seed=a.seed, progress=progress, executor=ex,
-            directions=a.directions, params=params)) | ({"params_file": a.params} if a.params else {})
+            directions=a.directions, params=params, variants=a.variants, also_seeds=also,
+            also_trials=a.also_trials)) | ({"params_file": a.params} if a.params else {})
 
 
 if __name__ == "__main__":

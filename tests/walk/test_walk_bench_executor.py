@@ -58,6 +58,7 @@ def test_walk_bench_cli_reports_the_executor(capsys):
 
 @pytest.mark.parametrize("script,args", [("walk_odometry_lut.py", ["--robots", "one,two"]),
                                          ("walk_push.py", ["--directions", "up"]),
+                                         ("walk_push.py", ["--seed", "4", "--also-seed", "4"]),
                                          ("walk_speed.py", ["--runs", "-1"]),
                                          ("walk_falls.py", ["--case", "nothing like this", "--runs", "1"])])
 def test_walk_benchmark_scripts_refuse_bad_input_in_one_line(script, args):

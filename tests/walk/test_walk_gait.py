@@ -250,3 +250,15 @@ def test_halt_stops_within_the_current_step_and_the_feet_come_together():
     halt_dist = plan_x(g) - x0
     assert halt_dist < 0.3 * p.report.stepDuration * stride_scale_x(p, 0.3) * 1.5 + 1e-9
     assert plan_x(ramp) - x0 > halt_dist
+
+
+def test_stride_scale_is_piecewise_linear_in_the_walked_speed_and_constant_beyond_the_table():
+    """`stride_scale_x` against the table by hand: the value at each knot, the mean of two knots
+    half way between them, the end values beyond the ends, `strideScaleX` without a table."""
+    p = WalkParams()
+    p.gait.strideScaleSpeeds, p.gait.strideScaleValues = [0.1, 0.2, 0.4], [0.8, 0.9, 1.2]
+    assert [stride_scale_x(p, v) for v in (0.1, 0.2, 0.4)] == pytest.approx([0.8, 0.9, 1.2])
+    assert stride_scale_x(p, 0.15) == pytest.approx(0.85) and stride_scale_x(p, 0.3) == pytest.approx(1.05)
+    assert stride_scale_x(p, 0.0) == pytest.approx(0.8) and stride_scale_x(p, 0.5) == pytest.approx(1.2)
+    p.gait.strideScaleSpeeds, p.gait.strideScaleValues = [], []
+    assert stride_scale_x(p, 0.3) == p.gait.strideScaleX

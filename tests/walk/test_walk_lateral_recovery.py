@@ -104,3 +104,40 @@ def test_sideways_push_at_300_is_survived_with_the_lateral_recovery_and_not_with
     off.balance.lateralRecovery = False
     assert fell(off)
     assert not fell(WalkParams())
+
+
+def _walking_gait_in_double_support(p):
+    import numpy as np
+
+    from naokit.walk.footsteps import LEFT, RIGHT, Pose2D
+    from naokit.walk.gait import Gait
+
+    half = p.report.footYDistance / 2
+    g = Gait(p, 0.01, {LEFT: Pose2D(0, half, 0), RIGHT: Pose2D(0, -half, 0)}, np.zeros(2))
+    g.set_speed(0.3, 0.0, 0.0)
+    while not (g.steps_taken > 3 and g.steps[0].swing == RIGHT and g.t >= g.steps[0].t_touch):
+        g.tick()
+    return g
+
+
+def test_lift_off_waits_while_the_capture_point_is_over_the_old_stance_foot():
+    """Step timing (`LateralRecovery.delay`) on the real gait, no robot: the right foot has just
+    landed, the left (old stance) foot lifts next. A capture-point error towards the left (the old
+    stance foot still carries the body) delays that lift-off by one cycle per call, up to
+    `lateralMaxDelay` in all; an error towards the right (the new stance foot) or below the
+    threshold leaves the timing alone."""
+    from naokit.walk.lateral_recovery import LateralRecovery
+    from naokit.walk.params import WalkParams
+
+    p = WalkParams()
+    b, dt = p.balance, 0.01
+    for e, delayed in ((b.lateralDelayThreshold + 0.02, True), (-(b.lateralDelayThreshold + 0.02), False),
+                       (0.5 * b.lateralDelayThreshold, False)):
+        g = _walking_gait_in_double_support(p)
+        lift = g.steps[1].t_lift
+        rec = LateralRecovery()
+        for _ in range(100):  # 1 s of calls in the same double support
+            rec.delay(g, b, e, dt)
+        want = b.lateralMaxDelay if delayed else 0.0
+        assert g.steps[1].t_lift - lift == pytest.approx(want, abs=dt + 1e-9)
+        assert g.steps[1].t_touch - g.steps[1].t_lift == pytest.approx(p.report.stepDuration * (1 - p.report.doubleSupportRatio))

@@ -96,6 +96,25 @@ def test_detector_measures_the_impulse_of_a_push_and_ignores_walking():
     assert det.update(float("nan"), dt) == 0.0
 
 
+def test_a_forward_push_below_the_start_threshold_still_blocks_its_rebound():
+    """A push from behind that the legs partly resist (2.3 m/s^2 for 0.1 s: below the 2.5 m/s^2
+    start, 0.23 m/s of forward velocity change), then the body's catch on the next step (an equal
+    deceleration 0.05 s later, as traced on the MuJoCo NAO): with `forward_dv` the forward window
+    starts the refractory time and the catch is not taken for a frontal push; without it it is."""
+    dt = 0.01
+    t = np.arange(0.0, 3.0, dt)
+    acc = np.where((t >= 1.5) & (t < 1.6), 2.3, 0.0) + np.where((t >= 1.65) & (t < 1.75), -3.2, 0.0)
+    old = ImpulseDetector(start=2.5, end=1.0, min_dv=0.15)
+    assert sum(old.update(a, dt) for a in acc) < 0 and old.pushes == 1
+    new = ImpulseDetector(start=2.5, end=1.0, min_dv=0.15, forward_dv=0.15)
+    assert sum(new.update(a, dt) for a in acc) == 0.0 and new.pushes == 0
+    # the walking's own forward half-swings never reach it: a real frontal push is still measured
+    push = np.where((t >= 1.5) & (t < 1.6), -20.0 / 5.3, 0.0)
+    det = ImpulseDetector(start=2.5, end=1.0, min_dv=0.15, forward_dv=0.15)
+    assert sum(det.update(a, dt) for a in _walking_acc(t) + push) == pytest.approx(-2.0 / 5.3, rel=0.25)
+    assert det.pushes == 1
+
+
 DT = 0.01
 
 

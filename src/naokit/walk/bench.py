@@ -124,52 +124,84 @@ PUSH_DIRECTIONS = (("from the right", math.pi / 2), ("from the left", -math.pi /
 EARLY_TOUCHDOWN_ACCEL = 3.0  # [m/s^2] the early touch-down's variant (tuned on robot seeds 301-312)
 
 
+PUSH_VARIANTS = (("lateral + impulse recovery + tilt compensation + step adjustment (default)", True, True, True, True),
+                 ("impulse recovery + tilt compensation + step adjustment (previous default)", True, True, True, False),
+                 ("tilt compensation + step adjustment", True, True, False, False),
+                 ("ankle gyro feedback only (reference)", False, False, False, False))
+
+
+def _push_plan(trials: int, seed: int, dirs) -> list:
+    """(push time, direction, robot seed) per trial: times 3.0-3.5 s after the request from rng(seed)."""
+    rng = np.random.default_rng(seed)
+    return [(3.0 + float(rng.uniform(0.0, 0.5)), dirs[i % len(dirs)], seed * 1000 + i) for i in range(trials)]
+
+
+def _push_variant(plan, dirs, p, speed, force_n, duration_s, label, executor, progress) -> tuple[int, dict]:
+    """Run one engine variant over a push plan: (survived, {direction: [survived, trials]})."""
+    from naokit.executor import Job
+
+    jobs = [Job(f"{label}/{k}", _push_trial, (speed, t, p, force_n, duration_s, d[1], s), seed=s)
+            for k, (t, d, s) in enumerate(plan)]
+    results = _sweep(jobs, executor, "push trial")
+    survived = 0
+    per_dir = {name: [0, 0] for name, _ in dirs}
+    for k, ((_t, d, _s), fell) in enumerate(zip(plan, results, strict=True)):
+        survived += not fell
+        per_dir[d[0]][0] += not fell
+        per_dir[d[0]][1] += 1
+        if progress:
+            progress(f"{label} trial {k + 1}/{len(plan)}: {d[0]} fell={fell}")
+    return survived, per_dir
+
+
 def bench_push(trials: int = 20, force_n: float = 20.0, duration_s: float = 0.1, speed: float = 0.30,
                seed: int = 1, progress=None, executor=None, directions: str = "all",
-               params: WalkParams | None = None) -> dict:
+               params: WalkParams | None = None, variants: str = "all", also_seeds=None,
+               also_trials: int | None = None) -> dict:
     """Pushes at random gait phases (3.0-3.5 s after the request), the directions in turn
     (`directions`: "all" = right, left, behind, front; "lateral" = right, left); robot seeds
     1000 x seed + k. `executor` (naokit.executor, default serial) runs the independent trials.
-    `params`: the engine the variants start from (default: the defaults)."""
+    `params`: the engine the variants start from (default: the defaults); `variants`: "all" (the
+    default engine and the three earlier ones, same pushes) or "default" (the default engine only);
+    `also_seeds`: further seed sets (`also_trials` pushes each, default `trials`) on which the default
+    engine alone runs (the second table, `push_sets`, one row per seed set)."""
     dirs = PUSH_DIRECTIONS if directions == "all" else PUSH_DIRECTIONS[:2]
-    rng = np.random.default_rng(seed)
-    plan = [(3.0 + float(rng.uniform(0.0, 0.5)), dirs[i % len(dirs)], seed * 1000 + i) for i in range(trials)]
-    rows = []
-    variants = (("lateral + impulse recovery + tilt compensation + step adjustment (default)", True, True, True, True),
-                ("impulse recovery + tilt compensation + step adjustment (previous default)", True, True, True, False),
-                ("tilt compensation + step adjustment", True, True, False, False),
-                ("ankle gyro feedback only (reference)", False, False, False, False))
-    from naokit.executor import Job
-
-    table = []
-    for label, tilt_comp, step_adj, impulse, lateral in variants:
+    plan = _push_plan(trials, seed, dirs)
+    rows, table, sets = [], [], []
+    chosen = PUSH_VARIANTS if variants == "all" else PUSH_VARIANTS[:1]
+    for label, tilt_comp, step_adj, impulse, lateral in chosen:
         p = (params or WalkParams()).copy()
         p.balance.stepAdjustment = step_adj
         p.balance.swingTiltCompensation = tilt_comp
         p.balance.impulseRecovery = impulse
         p.balance.lateralRecovery = lateral
-        jobs = [Job(f"{label}/{k}", _push_trial, (speed, t, p, force_n, duration_s, d[1], s), seed=s)
-                for k, (t, d, s) in enumerate(plan)]
-        results = _sweep(jobs, executor, "push trial")
-        survived = 0
-        per_dir = {name: [0, 0] for name, _ in dirs}
-        for k, ((_t, d, _s), fell) in enumerate(zip(plan, results, strict=True)):
-            survived += not fell
-            per_dir[d[0]][0] += not fell
-            per_dir[d[0]][1] += 1
-            if progress:
-                progress(f"{label} trial {k + 1}/{trials}: {d[0]} fell={fell}")
+        survived, per_dir = _push_variant(plan, dirs, p, speed, force_n, duration_s, label, executor, progress)
         rows.append({"case": label, "trials": trials, "force_n": force_n, "duration_s": duration_s,
                      "survived": survived, "survival_pct": 100.0 * survived / trials,
                      "survived_by_direction": {n: f"{a}/{b}" for n, (a, b) in per_dir.items()}})
         table.append([label] + [f"{a}/{b}" for a, b in per_dir.values()] + [f"{survived}/{trials}"])
+        if label == PUSH_VARIANTS[0][0]:
+            sets.append([f"{seed * 1000}..{seed * 1000 + trials - 1}, rng({seed})"] + table[-1][1:])
+    default = (params or WalkParams()).copy()
+    for sd in also_seeds or []:
+        n = also_trials or trials
+        survived, per_dir = _push_variant(_push_plan(n, sd, dirs), dirs, default, speed, force_n, duration_s,
+                                          f"seed set {sd}", executor, progress)
+        rows.append({"case": f"{PUSH_VARIANTS[0][0]}, seed set {sd}", "trials": n, "force_n": force_n,
+                     "duration_s": duration_s, "survived": survived, "survival_pct": 100.0 * survived / n,
+                     "survived_by_direction": {k: f"{a}/{b}" for k, (a, b) in per_dir.items()}})
+        sets.append([f"{sd * 1000}..{sd * 1000 + n - 1}, rng({sd})"] + [f"{a}/{b}" for a, b in per_dir.values()]
+                    + [f"{survived}/{n}"])
+    seeds = f"robot seeds {seed * 1000}..{seed * 1000 + trials - 1}, push times from rng({seed})" + "".join(
+        f"; {sd * 1000}..{sd * 1000 + (also_trials or trials) - 1}, rng({sd})" for sd in also_seeds or [])
+    title = f"{force_n:.0f} N / {duration_s:.1f} s pushes on the torso at {speed * 1000:.0f} mm/s"
     return {"benchmark": "push", "target": ">= 18/20 pushes of 20 N / 0.1 s survived at 300 mm/s (lateral and frontal)",
-            "rows": rows, "machine": _machine(), "speed_mm_s": speed * 1000.0,
-            "seeds": f"robot seeds {seed * 1000}..{seed * 1000 + trials - 1}, push times from rng({seed})",
+            "rows": rows, "machine": _machine(), "speed_mm_s": speed * 1000.0, "seeds": seeds,
             "scene_set": f"straight walks at {speed * 1000:.0f} mm/s from (-5, 3), one push per walk",
-            "tables": [{"name": "push", "title": f"{force_n:.0f} N / {duration_s:.1f} s pushes on the torso at "
-                                                 f"{speed * 1000:.0f} mm/s: survived per direction",
-                        "columns": ["engine"] + [n for n, _ in dirs] + ["all"], "rows": table}]}
+            "tables": [{"name": "push", "title": f"{title}: survived per direction",
+                        "columns": ["engine"] + [n for n, _ in dirs] + ["all"], "rows": table},
+                       {"name": "push_sets", "title": f"{title}, the default engine on each seed set: survived",
+                        "columns": ["robot seeds, push times"] + [n for n, _ in dirs] + ["all"], "rows": sets}]}
 
 
 def bench_deviation(runs: int = 10, speed_mm_s: float = 150.0, distance_mm: float = 2000.0, seed: int = 1,

@@ -17,8 +17,9 @@ or a real-robot adapter) in its fixed control cycle `robot.dt`:
    on the floor where the plan wants it (20-25 N pushes); (c) optional
    (`balance.earlyTouchdownAccel`, off): a backward torso acceleration early in a swing puts the
    swing foot down at once; (d) `balance.impulseRecovery` (default on, `naokit.walk.push_recovery`):
-   a push against the walking direction (accelerometer, as a velocity change) enters the planned
-   CoM state and the walked speed, the swing foot goes down early, the next steps go to the capture point;
+   a push against the walking direction (accelerometer, as a velocity change; not while the lateral
+   recovery slows the walk, `balance.impulseLateralGate`) enters the planned CoM state and the walked
+   speed, the swing foot goes down early, the next steps go to the capture point;
 4. stride feedback (`gait.strideFeedback`, default on, `naokit.walk.stride_feedback`): at
    each step the forward stride gain follows the odometry's progress against the commanded one;
 5. the gait (`naokit.walk.gait`) gives the CoM, torso yaw and both sole poses in the plan
@@ -113,7 +114,8 @@ class WalkingEngine:
         self.touchdowns = 0  # early touch-downs (step timing, push recovery)
         self._touchdown_step, self._adjusted_step = -10, -1
         b = self.params.balance
-        self.impulse = ImpulseDetector(b.impulseAccel, b.impulseAccelEnd, min_dv=b.impulseMinDv)
+        self.impulse = ImpulseDetector(b.impulseAccel, b.impulseAccelEnd, min_dv=b.impulseMinDv,
+                                       forward_dv=b.impulseForwardDv)
         self._impulse_step = -10  # steps_taken at the last impulse recovery
         self.lateral = LateralRecovery()  # sideways push recovery (naokit.walk.lateral_recovery)
         self.stride = StrideFeedback.from_params(self.params)  # naokit.walk.stride_feedback
@@ -377,6 +379,8 @@ class WalkingEngine:
         lag = float(u @ (self._com_meas - g.controller.com))
         b = self.params.balance
         acc = float(self._acc_dev[0]) if g.speed.vx <= b.impulseMaxSpeed else 0.0
+        if b.impulseLateralGate and self.lateral.active(g.steps_taken) and not self.impulse.active:
+            acc = 0.0  # the lateral recovery's own slow-down is not a frontal push
         dv = self.impulse.update(acc, self.dt)
         recovering = self.impulse.pushes > 0 and g.steps_taken <= self._impulse_step + b.captureSteps
         if dv == 0.0 and not recovering:

@@ -9,8 +9,9 @@ projection crosses the outer edge of the far line. The clock starts when the wal
 made (the robot is already in its walking stance) and stops at the finish; the walk is
 compared with the ideal time at `IDEAL_SPEED` (350 mm/s, the issue's target). The robot
 walks at `speed` (default `FASTEST_SPEED`, 350 mm/s, see below) and holds its heading with its own
-odometry (turn rate = -`HEADING_GAIN` x odometry heading, clipped): the robot never sees the
-simulator's ground truth. A fall ends the run (`fell: true`, no time); a run that does not
+odometry: the engine's heading hold (`balance.headingHold`, `naokit.walk.heading_hold`: turn rate =
+-`headingHoldGain` x odometry heading error, within +-`headingHoldMaxRate`) is switched on for the
+run; the robot never sees the simulator's ground truth. A fall ends the run (`fell: true`, no time); a run that does not
 finish within `timeout_s` is counted as not finished.
 
 The walk crosses at x = `CROSS_X` (between the centre circle and the penalty area), so it
@@ -38,7 +39,6 @@ from naokit.walk.params import WalkParams
 
 IDEAL_SPEED = 0.35  # [m/s] the target speed; the ideal time is distance / this
 FASTEST_SPEED = 0.35  # [m/s] the default request (see the module docstring)
-HEADING_GAIN = 1.5  # [1/s] odometry heading error -> turn request
 CROSS_X = -2.0  # [m] field x of the walk (clear of the ball on the centre mark)
 
 
@@ -91,7 +91,8 @@ def fastest_walk(field_name: str = "hsl2026-small", speed: float | None = None, 
     if not (math.isfinite(timeout_s) and timeout_s > 0):
         raise InputError(f"timeout must be positive, got {timeout_s}")
     width, half = field_crossing(field_name)
-    params = params or WalkParams()
+    params = (params or WalkParams()).copy()
+    params.balance.headingHold = True  # one law for holding a straight line (naokit.walk.heading_hold)
     v = min(FASTEST_SPEED, params.limits.maxSpeedX) if speed is None else float(speed)
     if not math.isfinite(v) or v <= 0:
         raise InputError(f"--speed must be a positive number, got {v}")
@@ -101,10 +102,7 @@ def fastest_walk(field_name: str = "hsl2026-small", speed: float | None = None, 
     req = engine.set_speed(v, 0.0, 0.0)
     n = int(round(timeout_s / engine.dt))
     fell, finished, t_fin = False, False, None
-    lim = params.limits.maxSpeedTheta
     for k in range(n):
-        th = engine.odometry.torso.theta
-        engine.set_speed(req.vx, 0.0, max(-lim, min(lim, -HEADING_GAIN * th)))
         info = engine.cycle()
         if info.fallen or robot.fallen():
             fell = True

@@ -159,15 +159,9 @@ def stride_scale_x(params: WalkParams, vx: float) -> float:
     `gait.strideScaleValues` at `gait.strideScaleSpeeds`, linear in between, constant beyond
     (`gait.strideScaleX` when the table is empty)."""
     g = params.gait
-    sp, sv = g.strideScaleSpeeds, g.strideScaleValues
-    if not sp:
+    if not g.strideScaleSpeeds:
         return float(g.strideScaleX)
-    if vx <= sp[0]:
-        return float(sv[0])
-    for (v0, s0), (v1, s1) in zip(zip(sp, sv, strict=True), zip(sp[1:], sv[1:], strict=True), strict=False):
-        if vx <= v1:
-            return float(s0 + (s1 - s0) * (vx - v0) / (v1 - v0))
-    return float(sv[-1])
+    return float(np.interp(vx, g.strideScaleSpeeds, g.strideScaleValues))
 
 
 def next_step_from_speed(swing: str, feet: dict[str, Pose2D], speed: SpeedState,

@@ -20,7 +20,15 @@ What it does (`balance.lateralRecovery`, default on):
    after it starts).
 2. Speed: the walked forward speed drops at once to `lateralPushSpeed` (0.15 m/s) and is held
    there for `lateralHoldSteps` (4) steps, then ramps back to the request at `limits.maxAccX`.
-3. Optional (`lateralCaptureStep`, off by default): the LIPM capture step
+3. Step timing (`lateralMaxDelay`, 0.3 s; 0 = off): in a double support of the recovery, while
+   the error still points towards the old stance foot by more than `lateralDelayThreshold`
+   (0.03 m), that foot carries the body: its lift-off waits (`Gait.delay_lift_off`, up to
+   `lateralMaxDelay` per step) instead of lifting the loaded foot. Why (traced on tuning seeds
+   4000-4079, 12000-12079, docs/walk.md): after a push towards the stance side the swing foot
+   lands, but the body is still over the old stance foot (rolled 7-12 deg onto it, capture point
+   within 1-3 cm of its ankle); the plan lifts that foot anyway, the body drops onto the
+   unready side and rocks over both feet (roll +-10-18 deg) until it falls 1-2 s later.
+4. Optional (`lateralCaptureStep`, off by default): the LIPM capture step
    (`lateral_capture_step`: the capture point predicted for the touch-down with the stance
    sole holding the ZMP as near to it as it can, plus the periodic gait's inward offset
    w / (1 + e^(omega T))) for the swing foot when the push goes towards its side; when it goes
@@ -89,6 +97,9 @@ class LateralRecovery:
     _until_step: int = -1  # recovering while gait.steps_taken <= this
     _dir: float = 0.0  # +1: the push moves the body towards +y (its left)
     _placed_step: int = -1
+    delays: int = 0  # cycles of lift-off delay (step timing)
+    _delay_step: int = -1
+    _delayed: float = 0.0
 
     def active(self, steps_taken: int) -> bool:
         return self.pushes > 0 and steps_taken <= self._until_step
@@ -111,8 +122,27 @@ class LateralRecovery:
         if not self.active(g.steps_taken):
             return
         g.hold_speed()
+        if b.lateralMaxDelay > 0:
+            self.delay(g, b, e, engine.dt)
         if b.lateralCaptureStep and g.steps_taken <= self._until_step - b.lateralHoldSteps + b.lateralCaptureSteps:
             self._place(engine, g, p, w, frame)
+
+    def delay(self, g, b, e: float, dt: float) -> None:
+        """Step timing: in double support, while the capture-point error `e` still points towards
+        the old stance foot (beyond `lateralDelayThreshold`), that foot keeps the body: its lift-off
+        waits (up to `lateralMaxDelay` per step) instead of lifting the foot that carries it."""
+        if not g.steps or g._start is not None:
+            return
+        cur = g.steps[0]
+        if g.t < cur.t_touch:
+            return
+        if self._delay_step != g.steps_taken:
+            self._delay_step, self._delayed = g.steps_taken, 0.0
+        old_side = -self.side_sign(cur.swing)  # the old stance foot lies towards -side of the new one
+        if old_side * e > b.lateralDelayThreshold and self._delayed < b.lateralMaxDelay:
+            g.delay_lift_off(dt)
+            self._delayed += dt
+            self.delays += 1
 
     def _place(self, engine, g, p, w: float, frame) -> None:
         """The LIPM capture step (see the module docstring) for the swing foot if the push goes

@@ -155,6 +155,8 @@ class BalanceParams:
     # decelerations reach 3-5 m/s^2: 12 false pushes in 12 s at 400 mm/s, tuning seeds 2100-2103; at
     # 0.36 a false push felled 1 of the 20 walk_falls runs at 350 mm/s (seed 1000), at 0.31 those 20
     # runs walk exactly as with the recovery off, and the 300 mm/s push trials are unchanged)
+    impulseLateralGate: bool = True  # no new push while the lateral recovery slows the walk (its own deceleration)
+    impulseForwardDv: float = 0.15  # a forward window of this velocity change [m/s] also starts the refractory time (0: off)
     impulseMinDv: float = 0.15  # a push is acted on once its velocity change exceeds this [m/s]
     captureStepMaxX: float = 0.10  # capture step: at most this far ahead of the stance foot [m]
     captureStepMaxBack: float = 0.08  # ... and this far behind it (beyond limits.maxStepXBack) [m]
@@ -175,6 +177,8 @@ class BalanceParams:
     lateralHoldSteps: int = 4  # steps held at that speed before ramping back (limits.maxAccX)
     # the LIPM capture step for the swing foot or the next step (needs impulseRecovery: its measured
     # CoM); off: on the same 60 tuning pushes it survived 36/60 (the step adjustment's 6 cm steps: 53/60)
+    lateralMaxDelay: float = 0.3  # step timing: longest lift-off delay of the foot that still carries the body [s] (0: off)
+    lateralDelayThreshold: float = 0.03  # ... while the capture-point error points towards it beyond this [m]
     lateralCaptureStep: bool = False
     lateralCaptureSteps: int = 2  # for this many steps after the push
     lateralZmpIn: float = 0.02  # the stance sole holds the ZMP up to this far inside of its ankle [m]

@@ -16,7 +16,15 @@ What it does instead (`balance.impulseRecovery`, default on):
    normal walking at 300-350 mm/s stays within about +-1.4 m/s^2) starts a push; the samples
    since it left +-`impulseAccelEnd` are included, and the push ends when it is back within that
    band. Its integral is the push's velocity change dv (the accelerometer sees the external force
-   F/m directly, long before the body tilts).
+   F/m directly, long before the body tilts). A forward push's rebound (the body caught by the
+   next step) is no frontal push: no backward window starts within `refractory` (0.4 s) of a
+   forward acceleration beyond the start threshold or of a forward window whose integral reaches
+   `forward_dv` (`impulseForwardDv`, 0.15 m/s: a push from behind that the legs partly resist
+   stays below 2.5 m/s^2 - traced on tuning seed 4050, its catch then read as a frontal push,
+   stopped the walk dead and the robot fell). In the engine no window starts either while the
+   lateral recovery slows the walk (`impulseLateralGate`): its own slow-down decelerates the
+   body by 2.5-3 m/s^2 (traced on tuning seeds 4000, 4008, 4025, 4068: the early touch-down
+   that followed threw away the sideways step and all four fell).
 2. Every cycle of the push, the gait's planned CoM velocity gets the same change (the plan
    follows the real body instead of dragging it back onto the old trajectory), and the walked
    speed drops by dv (never below zero, never raised), so the next steps are shorter and the
@@ -88,6 +96,7 @@ class ImpulseDetector:
     backward_only: bool = True  # only pushes against the walking direction (see the module docstring)
     refractory: float = 0.4  # [s] no backward push within this time after a forward one (its rebound)
     min_dv: float = 0.08  # [m/s] a window counts as a push (and is acted on) once its integral exceeds this
+    forward_dv: float = 0.0  # [m/s] a forward window integrating to this also starts the refractory time (0: off)
     active: bool = False
     dv: float = 0.0
     pushes: int = 0
@@ -95,12 +104,15 @@ class ImpulseDetector:
     _elapsed: float = 0.0
     _sign: float = 0.0
     _confirmed: bool = False
-    _since_forward: float = math.inf  # time since the last forward acceleration beyond `start`
+    _since_forward: float = math.inf  # time since the last forward acceleration beyond `start` (or forward window)
+    _fwd: float = 0.0  # integral of the forward window in progress (acceleration beyond `end`) [m/s]
 
     def update(self, acc: float, dt: float) -> float:
         if not math.isfinite(acc):
             return 0.0
-        self._since_forward = 0.0 if acc > self.start else self._since_forward + dt
+        self._fwd = self._fwd + acc * dt if acc > self.end else 0.0
+        forward = acc > self.start or (self.forward_dv > 0 and self._fwd > self.forward_dv)
+        self._since_forward = 0.0 if forward else self._since_forward + dt
         if self.active:
             self._elapsed += dt
             if abs(acc) < self.end or acc * self._sign < 0 or self._elapsed > self.max_time:
