@@ -258,7 +258,7 @@ def _config(args) -> int:
 
 
 def _guard_bench(args) -> int:
-    from naokit.behavior.guard_bench import parse_levels, run_guard_bench
+    from naokit.behavior.guard_bench import job_count, parse_levels, run_guard_bench
 
     if args.seconds <= 3.6:
         raise InputError("--seconds must be longer than 3.6 s (the push comes at 3.0-3.5 s)")
@@ -276,11 +276,8 @@ def _guard_bench(args) -> int:
     InstabilityGuard(cfg)  # a bad [guard] table is an InputError here, before any walk
     from naokit.executor import executor_from_args
 
-    n_also = len(args.also_seed or [])
-    also_trials = args.trials if args.also_trials is None else args.also_trials
-    also_free = args.free_trials if args.also_free_trials is None else args.also_free_trials
-    executor = executor_from_args(args, 2 * (len(levels) * (args.trials + n_also * also_trials)
-                                             + len(free_speeds) * (args.free_trials + n_also * also_free)))
+    executor = executor_from_args(args, job_count(args.trials, args.free_trials, len(levels), len(free_speeds),
+                                                  len(args.also_seed or []), args.also_trials, args.also_free_trials))
     try:
         res = run_guard_bench(trials=args.trials, seconds=args.seconds, seed=args.seed, out_dir=Path(args.out),
                               speed=args.speed / 1000.0, free_trials=args.free_trials, executor=executor,

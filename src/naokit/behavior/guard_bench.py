@@ -199,6 +199,20 @@ def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, 
     return fell, dist / elapsed, guard.stops, log
 
 
+def also_counts(trials: int, free_trials: int, also_trials: int | None = None,
+                also_free_trials: int | None = None) -> tuple[int, int]:
+    """Pushed and undisturbed walks of each further seed set (default: the main set's)."""
+    return (trials if also_trials is None else also_trials,
+            free_trials if also_free_trials is None else also_free_trials)
+
+
+def job_count(trials: int, free_trials: int, n_levels: int, n_free_speeds: int, n_also: int = 0,
+              also_trials: int | None = None, also_free_trials: int | None = None) -> int:
+    """How many walks `run_guard_bench` runs (each once without and once with the stop)."""
+    at, af = also_counts(trials, free_trials, also_trials, also_free_trials)
+    return 2 * (n_levels * (trials + n_also * at) + n_free_speeds * (free_trials + n_also * af))
+
+
 def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_dir: Path | None = None,
                     speed: float = 0.3, cfg: GuardConfig | None = None, free_trials: int = 5,
                     force: float = PUSH_FORCE, progress=None, executor=None,
@@ -298,9 +312,9 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
     for sd in also_seeds or []:
         if sd == seed:
             raise InputError(f"seed set {sd} is given twice")
-        sub = run_guard_bench(trials if also_trials is None else also_trials, seconds, sd, None, speed, cfg,
-                              free_trials if also_free_trials is None else also_free_trials, force, progress, executor,
-                              levels, headline, free_speeds)
+        at, af = also_counts(trials, free_trials, also_trials, also_free_trials)
+        sub = run_guard_bench(at, seconds, sd, None, speed, cfg, af, force, progress, executor, levels, headline,
+                              free_speeds)
         sub.tables, sub.guard = [], {}  # the top level has them
         res.also.append(sub)
     res.tables = _tables(res)
