@@ -79,3 +79,46 @@ def test_own_players_engines_run_under_the_players_instability_stop():
     assert min(speeds[first:first + int(1.0 / world.dt)]) < 0.05  # ... the engine halted
     assert speeds[-1] > 0.2 and not stopped[-1]  # and walks on with the request after the hold
     assert body.stats.falls == 0  # (35 N, used before, makes today's engine fall: then nothing resumes)
+
+
+def test_fall_causes_in_order():
+    from naokit.sim.world_game import fall_cause
+
+    assert fall_cause(0.4, 1.0, True, True) == "contact"
+    assert fall_cause(0.4, 1.0, True, False) == "stopping"
+    assert fall_cause(0.25, 0.31, False, False) == "turning at speed"
+    assert fall_cause(0.15, 1.2, False, False) == "other"  # turning on the spot
+    assert fall_cause(0.36, 0.1, False, False) == "fast"
+
+
+def test_a_pushed_robot_falls_and_its_record_says_what_it_was_doing():
+    """A real fall in a one-robot world (a 0.15 s, 120 N shove from the front while it walks
+    0.3 m/s in a 0.5 rad/s curve): the game's fall record has the engine's request and the cause."""
+    import mujoco
+    import numpy as np
+
+    from naokit.sim.world import World
+    from naokit.sim.world_game import RobotStats, _Body
+
+    world = World([(0.0, 0.0, 0.0)], seed=3)
+    world.loop_owned = True
+    body = _Body(world.robots[0], RobotStats("own", 1))
+    body.robot.command(body.engine.nominal, body.engine._stiffness)
+    world.step(int(round(0.6 / world.dt)))
+    body.engine.start(transition_s=world.dt, settle_s=0.0)
+    body.engine.set_speed(0.3, 0.0, 0.5)
+    torso = mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_BODY, body.robot.pre + "torso")
+    t0 = body.robot.time()
+    for k in range(int(4.0 / world.dt)):
+        t = k * world.dt
+        yaw = body.robot.robot_pose_2d()[2]
+        world.data.xfrc_applied[torso, :2] = (-120 * np.cos(yaw), -120 * np.sin(yaw)) if 1.5 <= t < 1.65 else (0, 0)
+        body.cycle()
+        world.step()
+        if body.stats.falls:
+            break
+    assert body.stats.falls == 1 and len(body.records) == 1
+    rec = body.records[0]
+    assert rec.request == (0.3, 0.0, 0.5) and rec.max_forward == 0.3 and rec.max_turn == 0.5
+    assert not rec.contact and not rec.stopping and rec.cause == "turning at speed"
+    assert rec.t > t0 + 1.5 and rec.team == "own" and rec.player == 1  # after the shove

@@ -100,6 +100,12 @@ def register(sub) -> None:
                    help="with --opponents: the own players' engines run under the Player's instability stop every "
                         "control cycle (the guard-bench's halt); default: the stop on the behaviour frame's angles, "
                         "a stand request (fewer falls in these games, docs/behavior.md)")
+    g.add_argument("--speed-control", choices=["smooth", "full"], default=None,
+                   help="with --opponents: how the path controller's speeds become engine requests - smooth (default): "
+                        "forward at most 0.35 m/s, slower in tight turns, the turn request low-passed; full: the "
+                        "engine's limits, unshaped (the previous game)")
+    g.add_argument("--walk-params", type=cc.input_file, default=None, metavar="FILE",
+                   help="with --opponents: walking-engine parameter TOML for every robot (default: the engine's)")
     g.add_argument("--gc-version", type=cc.int_range(12, 19), default=None,
                    help="RoboCupGameControlData version 12-19 (default: the league's - 19 for the HSL 2026 "
                         "field and team-message rules, 18 for spl2025)")
@@ -305,8 +311,9 @@ def _game(args) -> int:
 
     if args.opponents is not None:
         return _world_game(args, load_config(args.config))
-    if args.field is not None:
-        raise InputError("--field needs --opponents (the walk-time-model game has no field option)")
+    for opt in ("field", "speed_control", "walk_params"):
+        if getattr(args, opt) is not None:
+            raise InputError(f"--{opt.replace('_', '-')} needs --opponents (the walk-time-model game has no such option)")
 
     res = run_game(players=args.players, seconds=args.seconds, seed=args.seed, out_dir=args.out,
                    gc_version=args.gc_version, team=args.team, gc_port=args.gc_port,
@@ -319,11 +326,14 @@ def _game(args) -> int:
 def _world_game(args, cfg) -> int:
     from naokit.fileio import atomic_write_json
     from naokit.sim.world_game import run_world_game
+    from naokit.walk.params import load_params
 
     out = Path(args.out)
+    params = load_params(args.walk_params) if args.walk_params else None  # a bad file: its InputError first
     res = run_world_game(players=args.players, opponents=args.opponents, seconds=args.seconds, field_name=args.field,
                          seed=args.seed, gc_version=args.gc_version, team=args.team, gc_port=args.gc_port,
                          return_port=args.return_port, cfg=cfg, engine_stop=args.engine_stop,
+                         walk_params=params, speed_control=args.speed_control or "smooth",
                          progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
     d = res.to_json()
     out.mkdir(parents=True, exist_ok=True)

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from naokit.errors import InputError
 from naokit.units import wrap_angle
 
 # obstacle-free box for the follower's path search: the walker is not confined to the field
@@ -55,11 +56,12 @@ class WalkLimits:
     a_turn: float = 3.0
 
     @classmethod
-    def from_walking_engine(cls) -> WalkLimits:
-        """The walking engine's request limits (`naokit.walk.params.LimitParams`)."""
+    def from_walking_engine(cls, limits=None) -> WalkLimits:
+        """The walking engine's request limits (`naokit.walk.params.LimitParams`; default: the
+        engine's defaults)."""
         from naokit.walk.params import LimitParams
 
-        lp = LimitParams()
+        lp = LimitParams() if limits is None else limits
         return cls(lp.maxSpeedX, lp.maxSpeedXBack, lp.maxSpeedY, lp.maxSpeedTheta,
                    min(lp.maxAccX, lp.maxAccY), lp.maxAccTheta)
 
@@ -207,3 +209,42 @@ def simulate_walk(start: tuple[float, float, float], target: tuple[float, float,
             return t
         t += ctl.dt
     return ctl.max_time
+
+
+# ------------------------------------------------------------------ speed requests for a walking engine
+
+
+@dataclass
+class SpeedShaping:
+    """How a path controller's speed becomes a walking-engine request, each behaviour frame.
+
+    `forward`: the forward speed the controller may ask for [m/s] (None: the engine's limit).
+    `turn_coupling`: while turning, the forward speed is kept inside the ellipse
+    (vx / forward)^2 + (vtheta / v_turn)^2 <= 1 - a tight turn is walked slowly.
+    `turn_filter`: each frame the turn request moves this fraction of the way to the controller's
+    (1 = unfiltered; smaller values smooth a turn request that swings from frame to frame)."""
+
+    forward: float | None = None
+    turn_coupling: bool = False
+    turn_filter: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.forward is not None and not (math.isfinite(self.forward) and self.forward > 0):
+            raise InputError(f"speed shaping: forward must be a positive speed, got {self.forward}")
+        if not (math.isfinite(self.turn_filter) and 0 < self.turn_filter <= 1):
+            raise InputError(f"speed shaping: turn_filter must be in (0, 1], got {self.turn_filter}")
+
+    def limits(self, lim: WalkLimits) -> WalkLimits:
+        """The controller's limits: `lim` with the forward speed capped at `forward`."""
+        if self.forward is None:
+            return lim
+        return WalkLimits(min(lim.v_forward, self.forward), lim.v_backward, lim.v_side, lim.v_turn, lim.a_xy,
+                          lim.a_turn)
+
+    def shape(self, vx: float, vy: float, vth: float, prev_vth: float,
+              lim: WalkLimits) -> tuple[float, float, float]:
+        """The request for the controller's (vx, vy, vth), given the previous frame's turn request."""
+        vth = prev_vth + self.turn_filter * (vth - prev_vth)
+        if self.turn_coupling and vx > 0:
+            vx = min(vx, lim.v_forward * math.sqrt(max(0.0, 1.0 - (vth / lim.v_turn) ** 2)))
+        return vx, vy, vth

@@ -32,6 +32,8 @@ world and the robots' start (reported as `setup_s`).
 
 from __future__ import annotations
 
+import collections
+import copy
 import math
 import time
 from dataclasses import asdict, dataclass, field
@@ -51,14 +53,28 @@ from naokit.net import gamecontrol as gc
 from naokit.net.gc_versions import version_for_league
 from naokit.net.teammsg import team_port
 from naokit.net.udp import GameControllerReceiver, TeamChannel, UdpEndpoint
-from naokit.plan.walkmodel import ControllerParams, WalkLimits, WalkState, step_towards, waypoints
+from naokit.plan.walkmodel import (
+    ControllerParams,
+    SpeedShaping,
+    WalkLimits,
+    WalkState,
+    step_towards,
+    waypoints,
+)
 from naokit.sim.world import World, WorldRobot
 from naokit.walk.engine import WalkingEngine
+from naokit.walk.params import WalkParams
 
 MAX_PLAYERS = 7
 BEHAVIOUR_DT = 0.1
 NOISE = 0.03  # perception noise [m]
 KICK_SPEED = 1.8  # [m/s]
+# how the path controller's speeds become engine requests (`--speed-control`); "full": the engine's
+# limit, unshaped (the previous game); "smooth": TBD
+SPEED_CONTROLS = {
+    "smooth": SpeedShaping(forward=0.35, turn_coupling=True, turn_filter=0.3),
+    "full": SpeedShaping(),
+}
 
 
 @dataclass
@@ -69,6 +85,38 @@ class RobotStats:
     falls: int = 0
     getups: int = 0
     final_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+HISTORY_S = 1.0  # what a fall record looks back on [s]
+FAST = 0.35  # [m/s] a request at least this fast counts as "fast" (the engine's proven straight speed)
+TURNING = 0.3  # [rad/s] a turn request above this counts as turning
+
+
+@dataclass
+class FallRecord:
+    """One fall and what the robot was asked to do in the `HISTORY_S` before it: the engine's
+    (clipped) walk request at the fall and its extremes, robot-robot contact; `cause` is the first
+    of: "contact" (touched another robot), "stopping" (the request fell from >= 0.2 m/s to a stand),
+    "turning at speed" (>= 0.2 m/s with |turn| > `TURNING`), "fast" (>= `FAST`), "other"."""
+    t: float
+    team: str
+    player: int
+    request: tuple[float, float, float]  # at the fall [m/s, m/s, rad/s]
+    max_forward: float  # largest forward request in the last HISTORY_S [m/s]
+    max_turn: float  # largest |turn| request [rad/s]
+    stopping: bool
+    contact: bool
+    cause: str
+
+
+def fall_cause(max_forward: float, max_turn: float, stopping: bool, contact: bool) -> str:
+    if contact:
+        return "contact"
+    if stopping:
+        return "stopping"
+    if max_forward >= 0.2 and max_turn > TURNING:
+        return "turning at speed"
+    return "fast" if max_forward >= FAST else "other"
 
 
 @dataclass
@@ -99,6 +147,7 @@ class WorldGameResult:
     summary: str = ""
     engine_stop: bool = False  # the own engines ran under the Players' stop (`--engine-stop`)
     gc_version: int = 19  # the RoboCupGameControlData version the stand-in sent
+    fall_records: list[FallRecord] = field(default_factory=list)
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -107,10 +156,11 @@ class WorldGameResult:
 class _Body:
     """What one robot is doing: walking (engine), protecting a fall, getting up, restarting."""
 
-    def __init__(self, robot: WorldRobot, stats: RobotStats) -> None:
+    def __init__(self, robot: WorldRobot, stats: RobotStats, params: WalkParams | None = None) -> None:
         self.robot = robot
         self.stats = stats
-        self.engine = WalkingEngine(robot)
+        self.params = params  # walking-engine parameters (None: the defaults); every restart uses them too
+        self.engine = WalkingEngine(robot, copy.deepcopy(params))
         self.guard = FallGuard(robot)
         self.mode = "walk"
         self.getup: GetUp | None = None
@@ -122,6 +172,9 @@ class _Body:
         self.engine_cpu = 0.0  # compute time of replaced engines [s]
         self.player: Player | None = None  # own team: the Player whose instability stop drives the engine
         self.request: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the walk request of the last behaviour frame
+        self.history: collections.deque = collections.deque(maxlen=max(1, int(round(HISTORY_S / robot.dt))))
+        self.in_contact = False  # touching another robot in the current state (set by the game loop)
+        self.records: list[FallRecord] = []
 
     def attach(self, player: Player) -> None:
         """The Player's motion layer owns this body's engine: its instability stop (the benchmarked
@@ -133,15 +186,29 @@ class _Body:
     def walking(self) -> bool:
         return self.mode == "walk"
 
+    def _fall_record(self) -> FallRecord:
+        reqs = [v for v, _c in self.history]
+        max_fwd = max(v[0] for v in reqs)
+        max_turn = max(abs(v[2]) for v in reqs)
+        now = reqs[-1]
+        stopping = max_fwd >= 0.2 and abs(now[0]) < 0.05 and abs(now[2]) < TURNING
+        contact = any(c for _v, c in self.history)
+        return FallRecord(round(self.robot.time(), 2), self.stats.team, self.stats.player,
+                          tuple(round(float(x), 3) for x in now), round(max_fwd, 3), round(max_turn, 3),
+                          stopping, contact, fall_cause(max_fwd, max_turn, stopping, contact))
+
     def cycle(self) -> None:
         r = self.robot
         if self.mode == "walk":
             if self.player is not None:
                 self.player.motion_cycle(r.imu(), r.time(), self.request)
             self.engine.cycle()
+            q = self.engine.request
+            self.history.append(((q.vx, q.vy, q.vtheta) if q is not None else (0.0, 0.0, 0.0), self.in_contact))
             if self.guard.cycle():
                 self.mode = "fall"
                 self.stats.falls += 1
+                self.records.append(self._fall_record())
             return
         if self.mode == "fall":
             self.guard.cycle()
@@ -154,7 +221,7 @@ class _Body:
                 if r.torso_tilt() < math.radians(25.0) and r.torso_position()[2] > 0.27:
                     self.stats.getups += 1
                     self.engine_cpu += float(sum(self.engine.compute_times))
-                    self.engine = WalkingEngine(r)
+                    self.engine = WalkingEngine(r, copy.deepcopy(self.params))
                     if self.player is not None:
                         self.attach(self.player)
                     self.request = (0.0, 0.0, 0.0)
@@ -186,12 +253,15 @@ def _start_poses(n_own: int, n_opp: int, fld) -> list[tuple[float, float, float]
     return out
 
 
-def _speed_towards(body: _Body, pose, target, obstacles, lim: WalkLimits, ctl: ControllerParams):
+def _speed_towards(body: _Body, pose, target, obstacles, lim: WalkLimits, ctl: ControllerParams,
+                   shaping: SpeedShaping):
     st = body.state
     st.x, st.y, st.th = pose
     if body.goal is None or math.hypot(target[0] - body.goal[0], target[1] - body.goal[1]) > 0.1 or not body.path:
         body.path, body.goal = waypoints((pose[0], pose[1]), target[:2], obstacles), target
+    prev_vth = st.vth
     step_towards(st, body.path, target[2], lim, ctl)
+    st.vx, st.vy, st.vth = shaping.shape(st.vx, st.vy, st.vth, prev_vth, lim)
     return st.vx, st.vy, st.vth
 
 
@@ -199,7 +269,8 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                    seed: int = 1, control_dt: float = 0.02, gc_version: int | None = None, team: int = 5,
                    opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
                    return_port: int = gc.GAMECONTROLLER_RETURN_PORT, cfg: BehaviorConfig | None = None,
-                   progress=None, engine_stop: bool = False) -> WorldGameResult:
+                   progress=None, engine_stop: bool = False, walk_params: WalkParams | None = None,
+                   speed_control: str = "smooth", team_port_override: int | None = None) -> WorldGameResult:
     if not 1 <= players <= MAX_PLAYERS:
         raise InputError(f"--players must be 1..{MAX_PLAYERS} with --opponents, got {players}")
     if not 0 <= opponents <= MAX_PLAYERS:
@@ -217,7 +288,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
     world = World(poses, field=fld.name if field_name else None, seed=seed, control_dt=control_dt)
     world.loop_owned = True
     stats = [RobotStats("own", i + 1) for i in range(players)] + [RobotStats("opponent", i + 1) for i in range(opponents)]
-    bodies = [_Body(r, s) for r, s in zip(world.robots, stats, strict=True)]
+    bodies = [_Body(r, s, walk_params) for r, s in zip(world.robots, stats, strict=True)]
     for b in bodies:  # into the walking stance together, then start every gait
         b.robot.command(b.engine.nominal, b.engine._stiffness)
     world.step(int(round(0.6 / world.dt)))
@@ -225,11 +296,16 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
         b.engine.start(transition_s=world.dt, settle_s=0.0)
         b.engine.compute_times.clear()
     homes = list(poses)
-    lim, ctl = WalkLimits.from_walking_engine(), ControllerParams(dt=BEHAVIOUR_DT)
+    if speed_control not in SPEED_CONTROLS:
+        raise InputError(f"--speed-control must be one of {', '.join(SPEED_CONTROLS)}, got {speed_control!r}")
+    shaping = SPEED_CONTROLS[speed_control]
+    lim = shaping.limits(WalkLimits.from_walking_engine(None if walk_params is None else walk_params.limits))
+    ctl = ControllerParams(dt=BEHAVIOUR_DT)
     addrs = [f"127.0.0.{10 + p}" for p in range(1, players + 1)]
     gc_ep = UdpEndpoint("127.0.0.1", return_port)
     rx = [GameControllerReceiver(team, host=a, port=gc_port) for a in addrs]
-    chans = [TeamChannel(team, host=a, dests=addrs, port=team_port(team), payload_limit=cfg.team.payload_limit)
+    tport = team_port_override or team_port(team)  # games running side by side need their own team port
+    chans = [TeamChannel(team, host=a, dests=addrs, port=tport, payload_limit=cfg.team.payload_limit)
              for a in addrs]
     bots = [Player(team, p, cfg, agent="Soccer", players_on_team=players) for p in range(1, players + 1)]
     for b, bot in zip(bodies, bots, strict=False) if engine_stop else ():  # engines under the Players' stop
@@ -280,7 +356,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                         kind, goal_pose = target
                         if kind in ("walk_to", "chase") and goal_pose is not None:
                             obst = circles + ([] if kind == "chase" else [(ball[0], ball[1], 0.12)])
-                            v = _speed_towards(b, pose, goal_pose, obst, lim, ctl)
+                            v = _speed_towards(b, pose, goal_pose, obst, lim, ctl, shaping)
                         else:
                             v = (0.0, 0.0, 0.0)
                         if b.player is not None:
@@ -295,6 +371,9 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                 b.cycle()
             world.step()
             pairs = world.robot_pairs_in_contact()
+            touching = {i for pair in pairs for i in pair}
+            for i, b in enumerate(bodies):
+                b.in_contact = i in touching
             if pairs:
                 contact_cycles += 1
                 pairs_seen |= pairs
@@ -325,6 +404,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
         round(contact_cycles * world.dt, 2), len(pairs_seen),
         gc_sent, [r.stats.accepted for r in rx], returns, [c.sent for c in chans], states_seen, stats)
     res.engine_stop, res.gc_version = engine_stop, gc_version
+    res.fall_records = sorted((rec for b in bodies for rec in b.records), key=lambda rec: rec.t)
     res.summary = (f"{players} v {opponents} in one MuJoCo world ({fld.name}), {sim:.0f} s simulated: "
                    f"real-time factor {res.realtime_factor:.2f}x wall, {res.cpu_realtime_factor:.2f}x per CPU second; "
                    f"goals {goals[0]}:{goals[1]}, kicks {kicks}, falls {res.falls}, get-ups {res.getups}, "
