@@ -20,8 +20,22 @@ def test_bad_variants_are_input_errors(bad):
         parse_variant(bad)
 
 
+def _check(res, variants):
+    falls = next(t for t in res["tables"] if t["name"] == "falls")
+    assert [r[0] for r in falls["rows"]] == variants and all(r[1] == 1 for r in falls["rows"])
+    for g in res["games"]:
+        assert sum(g["causes"].values()) == g["falls"] == len(g["falls_at"])
+        assert set(g["causes"]) == set(CAUSES) and g["distance_m"] > 0  # the robots walked
+
+
+def test_two_short_games_one_after_the_other():
+    """Two real 1 v 1 games (2 s): tables per variant, every fall attributed."""
+    _check(bench_game_falls(["smooth", "full"], [4], players=1, opponents=1, seconds=2.0), ["smooth", "full"])
+
+
+@pytest.mark.slow
 def test_two_short_games_side_by_side_on_their_own_ports():
-    """Two real 1 v 1 games (3 s) in one sweep: tables per variant, every fall attributed."""
+    """The same on two worker processes at once: each game on its own UDP ports."""
     from naokit.executor import ProcessExecutor
 
     ex = ProcessExecutor(2)
@@ -29,11 +43,7 @@ def test_two_short_games_side_by_side_on_their_own_ports():
         res = bench_game_falls(["smooth", "full"], [4], players=1, opponents=1, seconds=3.0, executor=ex)
     finally:
         ex.close()
-    falls = next(t for t in res["tables"] if t["name"] == "falls")
-    assert [r[0] for r in falls["rows"]] == ["smooth", "full"] and all(r[1] == 1 for r in falls["rows"])
-    for g in res["games"]:
-        assert sum(g["causes"].values()) == g["falls"] == len(g["falls_at"])
-        assert set(g["causes"]) == set(CAUSES) and g["distance_m"] > 0  # the robots walked
+    _check(res, ["smooth", "full"])
 
 
 def test_world_game_options_need_opponents(capsys):

@@ -3,8 +3,10 @@
 Each job is one `naokit.sim.world_game.run_world_game` (by default 4 v 4, 60 s, on hsl2026-small)
 with its own UDP ports, so games can run side by side on the executor without hearing each
 other. A variant is a speed control (`world_game.SPEED_CONTROLS`: how the path controller's
-speeds become walking-engine requests) optionally followed by walking-engine parameters:
-``smooth``, ``full``, ``full/gait.startRampTime=0.6`` (several ``/group.key=value`` allowed).
+speeds become walking-engine requests) optionally followed by changes to it (``speed.forward``,
+``speed.turn_coupling`` 0/1, ``speed.turn_filter``: `naokit.plan.walkmodel.SpeedShaping`) and to
+the walking-engine parameters: ``smooth``, ``full``, ``full/gait.startRampTime=0.6``,
+``full/speed.forward=0.3`` (several ``/group.key=value`` allowed).
 
 Per variant: falls of all robots and of the own team, falls per robot-minute, get-ups, the
 distance the robots walked (a variant that falls less by walking less shows it here), goals, and
@@ -23,7 +25,7 @@ CAUSES = ("contact", "stopping", "turning at speed", "fast", "other")
 
 def parse_variant(text: str) -> tuple[str, dict]:
     """'CONTROL[/group.key=value...]' -> (control, {group: {key: value}}), values checked by the
-    walk-parameter validation."""
+    walk-parameter validation (group "speed": the speed control's fields)."""
     from naokit.sim.world_game import SPEED_CONTROLS
     from naokit.walk.params import params_from_dict
 
@@ -40,8 +42,25 @@ def parse_variant(text: str) -> tuple[str, dict]:
             table.setdefault(group, {})[name] = float(value)
         except ValueError:
             raise InputError(f"variant {text!r}: {key} must be a number, got {value!r}") from None
-    params_from_dict(table, where=f"variant {text!r}")  # unknown keys, bad values: an InputError here
+    shaping(control, table.get("speed", {}), text)
+    params_from_dict({g: t for g, t in table.items() if g != "speed"}, where=f"variant {text!r}")
     return control, table
+
+
+def shaping(control: str, changes: dict, text: str = ""):
+    """The speed control `control` with `changes` ({field: value}) applied."""
+    import dataclasses
+
+    from naokit.plan.walkmodel import SpeedShaping
+    from naokit.sim.world_game import SPEED_CONTROLS
+
+    fields = {f.name for f in dataclasses.fields(SpeedShaping)}
+    for key in changes:
+        if key not in fields:
+            raise InputError(f"variant {text!r}: unknown field speed.{key} (expected one of {', '.join(sorted(fields))})")
+    if "turn_coupling" in changes:
+        changes = changes | {"turn_coupling": bool(changes["turn_coupling"])}
+    return dataclasses.replace(SPEED_CONTROLS[control], **changes)
 
 
 def _free_port() -> int:
@@ -60,10 +79,12 @@ def play_one(variant: str, seed: int, players: int, opponents: int, seconds: flo
     from naokit.walk.params import params_from_dict
 
     control, table = parse_variant(variant)
-    params = params_from_dict(table) if table else None
+    walk = {g: t for g, t in table.items() if g != "speed"}
+    params = params_from_dict(walk) if walk else None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        r = run_world_game(players, opponents, seconds, seed=seed, speed_control=control, walk_params=params,
+        r = run_world_game(players, opponents, seconds, seed=seed, speed_control=shaping(control, table.get("speed", {})),
+                           walk_params=params,
                            gc_port=_free_port(), return_port=_free_port(), team_port_override=_free_port())
     causes = Counter(f.cause for f in r.fall_records)
     return {"variant": variant, "seed": seed, "falls": r.falls, "getups": r.getups,

@@ -270,7 +270,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                    opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
                    return_port: int = gc.GAMECONTROLLER_RETURN_PORT, cfg: BehaviorConfig | None = None,
                    progress=None, engine_stop: bool = False, walk_params: WalkParams | None = None,
-                   speed_control: str = "smooth", team_port_override: int | None = None) -> WorldGameResult:
+                   speed_control: str | SpeedShaping = "smooth", team_port_override: int | None = None) -> WorldGameResult:
     if not 1 <= players <= MAX_PLAYERS:
         raise InputError(f"--players must be 1..{MAX_PLAYERS} with --opponents, got {players}")
     if not 0 <= opponents <= MAX_PLAYERS:
@@ -296,9 +296,12 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
         b.engine.start(transition_s=world.dt, settle_s=0.0)
         b.engine.compute_times.clear()
     homes = list(poses)
-    if speed_control not in SPEED_CONTROLS:
+    if isinstance(speed_control, SpeedShaping):
+        shaping = speed_control
+    elif speed_control in SPEED_CONTROLS:
+        shaping = SPEED_CONTROLS[speed_control]
+    else:
         raise InputError(f"--speed-control must be one of {', '.join(SPEED_CONTROLS)}, got {speed_control!r}")
-    shaping = SPEED_CONTROLS[speed_control]
     lim = shaping.limits(WalkLimits.from_walking_engine(None if walk_params is None else walk_params.limits))
     ctl = ControllerParams(dt=BEHAVIOUR_DT)
     addrs = [f"127.0.0.{10 + p}" for p in range(1, players + 1)]
