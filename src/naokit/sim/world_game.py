@@ -8,13 +8,14 @@ RoboCupGameControlData packets by UDP on loopback and team messages between the 
 nearest to the ball walks to it (from behind, towards the own team's goal) and dribbles it
 with its feet; the others hold their positions. Motion requests become walking-engine speed
 requests through the path controller of `naokit.plan.walkmodel` (`step_towards`, waypoints
-around the other robots) from each robot's true pose plus perception noise (sigma 3 cm).
+around the other robots) from each robot's true pose plus perception noise (sigma 3 cm), shaped
+by the speed control (`SPEED_CONTROLS`, `naokit.plan.walkmodel.SpeedShaping`).
 A "kick" request of a player standing at the ball gives the ball 1.8 m/s along its heading
 (the engine has no kick motion); otherwise the ball moves only by physical contact.
 
 Falls: each robot has a `naokit.motion.fall.FallGuard` (safe fall), then the get-up of
 `naokit.motion.getup` and a fresh start of its walking engine; `falls` and `getups` count
-them per robot. The own players' instability stop: by default the Player's guard reads the
+them per robot, `fall_records` says what each robot was asked to do in the second before. The own players' instability stop: by default the Player's guard reads the
 behaviour frame's IMU angles and turns a stop into a stand request (the engine's ramp);
 `engine_stop=True` (`--engine-stop`) runs each own engine under its Player's stop instead
 (`Player.attach_engine` / `motion_cycle`: the IMU every control cycle, a halt with the impulse
@@ -69,8 +70,10 @@ MAX_PLAYERS = 7
 BEHAVIOUR_DT = 0.1
 NOISE = 0.03  # perception noise [m]
 KICK_SPEED = 1.8  # [m/s]
-# how the path controller's speeds become engine requests (`--speed-control`); "full": the engine's
-# limit, unshaped (the previous game); "smooth": TBD
+# how the path controller's speeds become engine requests (`--speed-control`): "smooth" (default)
+# asks for at most 0.35 m/s forward (walk_falls' proven speed; the engine's limit is 0.40), slower
+# in tight turns, with a low-passed turn request (chosen on game seeds 21-24, docs/getup-world.md);
+# "full": the controller's request up to the engine's limits (the previous game)
 SPEED_CONTROLS = {
     "smooth": SpeedShaping(forward=0.35, turn_coupling=True, turn_filter=0.3),
     "full": SpeedShaping(),
