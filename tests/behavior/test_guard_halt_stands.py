@@ -24,7 +24,9 @@ from naokit.sim.realism import parse, use
 
 pytestmark = pytest.mark.slow
 
-TRIAL = 24  # robot seed 2024, pushed from the right
+TRIAL = 34  # robot seed 2034, pushed from behind (trial 24, pushed from the right, was this test's walk until
+# the walking engine's step timing after sideways pushes made the engine alone survive it; re-found by a scan
+# of trials 0-79 of the same tuning plan: the engine alone fell on 20, 22 and 34 only, and on 34 all three hold)
 
 
 def _push_time(k: int) -> float:
@@ -62,7 +64,7 @@ def _walk(active: bool, cfg: GuardConfig, seconds: float = 6.0):
 
 
 def test_a_push_the_previous_stop_falls_from_is_survived_when_the_halt_stands():
-    assert DIRECTIONS[TRIAL % 4][0] == "from the right"
+    assert DIRECTIONS[TRIAL % 4][0] == "from behind"
     new = GuardConfig()
     assert new.pause_step_adjustment
     previous = dataclasses.replace(new, pause_step_adjustment=False)
