@@ -7,7 +7,9 @@ without and with the stop; a fall is the simulator's torso tilt. Tuning seeds 20
 not the benchmark's held-out seeds (1000-1039, 3000-3039). Also pins the interplay with the
 engine's impulse push recovery: with the halt alone (the impulse recovery reading the halt's
 own deceleration as a frontal push) a tuning walk (trial 1, from the left) falls that the paused
-recovery survives.
+recovery survives - on the engine without the lateral step timing and the impulse gates of
+bc1996d (`balance.impulseLateralGate = false`, `impulseForwardDv = 0`, `lateralMaxDelay = 0`);
+with them the engine no longer takes that deceleration for a push, and both halts stand.
 """
 
 from __future__ import annotations
@@ -30,11 +32,11 @@ def _push_time(seed: int, k: int) -> float:
     return [3.0 + float(rng.uniform(0.0, 0.5)) for _ in range(k + 1)][k]
 
 
-def _walk(trial: int, use_guard: bool, cfg: GuardConfig, side: str = "from behind"):
+def _walk(trial: int, use_guard: bool, cfg: GuardConfig, side: str = "from behind", params=None):
     name, direction = DIRECTIONS[trial % 4]
     assert name == side
     with use(parse("realistic")):
-        return _walk_once(20.0, direction, _push_time(2, trial), use_guard, 2000 + trial, 6.0, 0.3, cfg)
+        return _walk_once(20.0, direction, _push_time(2, trial), use_guard, 2000 + trial, 6.0, 0.3, cfg, params=params)
 
 
 def test_a_push_the_engine_alone_falls_from_is_survived_with_the_stop():
@@ -51,7 +53,16 @@ def test_halt_with_the_impulse_recovery_on_falls_where_the_paused_one_stands():
     # trial 1 (seed 2001, pushed from the left): with the impulse recovery on during the halt it falls,
     # paused it stands (the mechanism, traced on trial 14 with an earlier engine: the recovery reads
     # the halt's own deceleration as a frontal push and adds backward steps under a body that is
-    # already stopping; on today's engine trial 14 survives either way)
-    fell_paused, *_ = _walk(1, True, GuardConfig(), "from the left")
-    fell_both, *_ = _walk(1, True, dataclasses.replace(GuardConfig(), halt_pauses_impulse=False), "from the left")
+    # already stopping) - on the engine without bc1996d's gates, which stop that misreading at the
+    # source: with them both halts stand (trials 0-119 at 20 N: no difference any more)
+    from naokit.walk.params import WalkParams
+
+    ungated = WalkParams()
+    ungated.balance.impulseLateralGate, ungated.balance.impulseForwardDv, ungated.balance.lateralMaxDelay = False, 0.0, 0.0
+    both = dataclasses.replace(GuardConfig(), halt_pauses_impulse=False)
+    fell_paused, *_ = _walk(1, True, GuardConfig(), "from the left", params=ungated)
+    fell_both, *_ = _walk(1, True, both, "from the left", params=ungated)
     assert not fell_paused and fell_both
+    fell_paused_today, *_ = _walk(1, True, GuardConfig(), "from the left")
+    fell_both_today, *_ = _walk(1, True, both, "from the left")
+    assert not fell_paused_today and not fell_both_today

@@ -164,12 +164,13 @@ def parse_levels(text: str) -> list[tuple[float, float]]:
 
 
 def _walk_once(force: float, direction: float, push_at: float, use_guard: bool, seed: int, seconds: float,
-               speed: float, cfg: GuardConfig, record: bool = False):
+               speed: float, cfg: GuardConfig, record: bool = False, params=None):
+    """One walk (`params`: walking-engine parameters, default the engine's)."""
     from naokit.walk.engine import WalkingEngine
     from naokit.walk.simio import make_robot
 
     robot = make_robot(None, (-4.0, 2.0, 0.0), seed=seed)
-    eng = WalkingEngine(robot)
+    eng = WalkingEngine(robot, params)
     eng.start()
     guard = InstabilityGuard(cfg)
     stop = EngineStop(eng, guard, active=use_guard)
