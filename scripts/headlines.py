@@ -150,7 +150,8 @@ def _fastest(r: Results) -> str:
 
 
 def _push(r: Results) -> str:
-    return f"{r.cell('walk_push', 'push', 'lateral + impulse recovery + tilt compensation + step adjustment (default)', 'all')} survived"
+    t = r.table("walk_push", "push_sets")  # the default engine on every seed set (the first: the classic 1000..1019)
+    return ", ".join(f"{row[-1]} ({str(row[0]).split(',')[0]})" for row in t["rows"]) + " survived"
 
 
 def _guard(r: Results) -> str:
