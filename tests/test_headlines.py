@@ -28,7 +28,7 @@ def test_a_headline_follows_its_result_file(tmp_path):
     res = tmp_path / "results"
     shutil.copytree(ROOT / "results", res)
     push = json.loads((res / "walk_push.json").read_text())
-    table = next(t for t in push["tables"] if t["name"] == "push")
+    table = next(t for t in push["tables"] if t["name"] == "push_sets")  # the default engine per seed set
     j = table["columns"].index("all")
     new = "17/20" if table["rows"][0][j] != "17/20" else "16/20"  # a figure the committed file does not have
     table["rows"][0][j] = new
@@ -36,7 +36,8 @@ def test_a_headline_follows_its_result_file(tmp_path):
     assert _run("--results", str(res), "--check").returncode == 1
     assert _run("--results", str(res)).returncode == 0
     rows = json.loads((res / "headlines.json").read_text())["tables"][0]["rows"]
-    assert [f"{new} survived"] == [row[2] for row in rows if row[-1] == "results/walk_push.json"]
+    [figure] = [row[2] for row in rows if row[-1] == "results/walk_push.json"]
+    assert figure.startswith(f"{new} (1000..1019), ") and figure.endswith(" survived")
 
 
 def test_a_missing_result_file_is_one_clear_line(tmp_path):
