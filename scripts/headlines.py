@@ -254,6 +254,7 @@ ROWS: list[Row] = [
     ("Odometry rotation from the gyro (default)", "the same walks: legs -> gyro heading error after 1 m",
      "walk_odometry_lut", _gyro, "report: table only"),
     ("One MuJoCo world", "whole games, every robot on the walking engine", "game_realtime", _game, "4 v 4 >= 1.0x"),
+    ("Falls in games", "4 v 4, 60 s, held-out game seeds", "game_falls", _game_falls, "fewer falls, same walking"),
     ("RRT path planning (5)", "200 cluttered scenes, blocked ones", "plan_blocked", _plan,
      "report: RRT too slow to use"),
     ("Ball-approach decision (7.2)", "judged on walks in the simulator", "behavior_decide_sim", _decide,
