@@ -15,8 +15,9 @@ A "kick" request of a player standing at the ball gives the ball 1.8 m/s along i
 
 Falls: each robot has a `naokit.motion.fall.FallGuard` (safe fall), then the get-up of
 `naokit.motion.getup` and a fresh start of its walking engine; `falls` and `getups` count
-them per robot, `fall_records` says what each robot was asked to do in the second before. The own players' instability stop: by default the Player's guard reads the
-behaviour frame's IMU angles and turns a stop into a stand request (the engine's ramp);
+them per robot, `fall_records` says what each robot was asked to do in the second before. The
+own players' instability stop: by default the Player's guard reads the behaviour frame's IMU
+angles and turns a stop into a stand request (the engine's ramp);
 `engine_stop=True` (`--engine-stop`) runs each own engine under its Player's stop instead
 (`Player.attach_engine` / `motion_cycle`: the IMU every control cycle, a halt with the impulse
 recovery's pause - the stop `naokit behavior guard-bench` measures on pushed straight walks). In
@@ -239,6 +240,7 @@ class _Body:
         if self.mode == "restart" and not self.restart.cycle():
             self.engine.start(transition_s=r.dt, settle_s=0.0)  # the world loop owns stepping
             self.guard.reset()
+            self.history.clear()  # a fall record looks back on this walk only
             self.mode = "walk"
 
 
