@@ -325,7 +325,7 @@ def _game(args) -> int:
 
 def _world_game(args, cfg) -> int:
     from naokit.fileio import atomic_write_json
-    from naokit.sim.world_game import run_world_game
+    from naokit.sim.world_game import DEFAULT_SPEED_CONTROL, run_world_game
     from naokit.walk.params import load_params
 
     out = Path(args.out)
@@ -333,7 +333,7 @@ def _world_game(args, cfg) -> int:
     res = run_world_game(players=args.players, opponents=args.opponents, seconds=args.seconds, field_name=args.field,
                          seed=args.seed, gc_version=args.gc_version, team=args.team, gc_port=args.gc_port,
                          return_port=args.return_port, cfg=cfg, engine_stop=args.engine_stop,
-                         walk_params=params, speed_control=args.speed_control or "smooth",
+                         walk_params=params, speed_control=args.speed_control or DEFAULT_SPEED_CONTROL,
                          progress=None if args.json else (lambda m: print(m, file=sys.stderr, flush=True)))
     d = res.to_json()
     out.mkdir(parents=True, exist_ok=True)

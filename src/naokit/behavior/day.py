@@ -10,20 +10,14 @@ from pathlib import Path
 from naokit.behavior.decide_bench import run_decide_bench
 from naokit.behavior.demo import run_game
 from naokit.net import gamecontrol as gc
-from naokit.net.udp import UdpEndpoint
-
-
-def _free_port() -> int:
-    ep = UdpEndpoint("127.0.0.1", 0)
-    port = ep.port
-    ep.close()
-    return port
+from naokit.net.udp import free_udp_port
 
 
 def run_day_stage(out_dir: Path, seed: int) -> dict:
     bench = run_decide_bench(150, seed=seed, noise_levels=((0.0, 0.0), (0.25, 10.0), (0.5, 20.0)))
     game = run_game(players=3, seconds=30.0, seed=seed, out_dir=Path(out_dir) / "behavior",
-                    gc_port=_free_port(), return_port=_free_port(), team_port_override=_free_port(), penalty_at=16.0)
+                    gc_port=free_udp_port(), return_port=free_udp_port(), team_port_override=free_udp_port(),
+                    penalty_at=16.0)
     codec = {}
     for v in gc.SUPPORTED_VERSIONS:
         data = gc.encode(gc.make_packet(v, (5, 6), state=3))

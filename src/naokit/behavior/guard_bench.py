@@ -310,10 +310,10 @@ def run_guard_bench(trials: int = 20, seconds: float = 6.0, seed: int = 1, out_d
         res.speed_loss = max(f.speed_loss for f in res.free)
     head = next(lv for lv in res.levels if (lv.force, lv.speed) == headline)
     res.target_met = head.halved and res.speed_loss <= 0.10
+    at, af = also_counts(trials, free_trials, also_trials, also_free_trials)
     for sd in also_seeds or []:
         if sd == seed:
             raise InputError(f"seed set {sd} is given twice")
-        at, af = also_counts(trials, free_trials, also_trials, also_free_trials)
         sub = run_guard_bench(at, seconds, sd, None, speed, cfg, af, force, progress, executor, levels, headline,
                               free_speeds)
         sub.tables, sub.guard = [], {}  # the top level has them

@@ -19,6 +19,14 @@ from naokit.net import gamecontrol, teammsg
 from naokit.net.port import Datagram
 
 
+def free_udp_port(host: str = "127.0.0.1") -> int:
+    """A UDP port on `host` that was free a moment ago (for loopback games and tests side by side)."""
+    ep = UdpEndpoint(host, 0)
+    port = ep.port
+    ep.close()
+    return port
+
+
 class UdpEndpoint:
     """A bound, non-blocking UDP socket: the UDP adapter of the `Datagram` port."""
 

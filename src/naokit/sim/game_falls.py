@@ -15,7 +15,6 @@ what the robots were doing in the second before each fall (`world_game.FallRecor
 
 from __future__ import annotations
 
-import socket
 from collections import Counter
 
 from naokit.errors import InputError
@@ -63,18 +62,11 @@ def shaping(control: str, changes: dict, text: str = ""):
     return dataclasses.replace(SPEED_CONTROLS[control], **changes)
 
 
-def _free_port() -> int:
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 def play_one(variant: str, seed: int, players: int, opponents: int, seconds: float) -> dict:
     """One game (an executor job): its falls, causes, distance and goals."""
     import warnings
 
+    from naokit.net.udp import free_udp_port
     from naokit.sim.world_game import run_world_game
     from naokit.walk.params import params_from_dict
 
@@ -85,7 +77,8 @@ def play_one(variant: str, seed: int, players: int, opponents: int, seconds: flo
         warnings.simplefilter("ignore", RuntimeWarning)
         r = run_world_game(players, opponents, seconds, seed=seed, speed_control=shaping(control, table.get("speed", {})),
                            walk_params=params,
-                           gc_port=_free_port(), return_port=_free_port(), team_port_override=_free_port())
+                           gc_port=free_udp_port(), return_port=free_udp_port(),
+                           team_port_override=free_udp_port())
     causes = Counter(f.cause for f in r.fall_records)
     return {"variant": variant, "seed": seed, "falls": r.falls, "getups": r.getups,
             "own_falls": sum(s.falls for s in r.per_robot if s.team == "own"),

@@ -79,6 +79,7 @@ SPEED_CONTROLS = {
     "smooth": SpeedShaping(forward=0.35, turn_coupling=True, turn_filter=0.3),
     "full": SpeedShaping(),
 }
+DEFAULT_SPEED_CONTROL = "smooth"
 
 
 @dataclass
@@ -275,7 +276,7 @@ def run_world_game(players: int = 4, opponents: int = 4, seconds: float = 30.0, 
                    opponent_team: int = 6, gc_port: int = gc.GAMECONTROLLER_DATA_PORT,
                    return_port: int = gc.GAMECONTROLLER_RETURN_PORT, cfg: BehaviorConfig | None = None,
                    progress=None, engine_stop: bool = False, walk_params: WalkParams | None = None,
-                   speed_control: str | SpeedShaping = "smooth", team_port_override: int | None = None) -> WorldGameResult:
+                   speed_control: str | SpeedShaping = DEFAULT_SPEED_CONTROL, team_port_override: int | None = None) -> WorldGameResult:
     if not 1 <= players <= MAX_PLAYERS:
         raise InputError(f"--players must be 1..{MAX_PLAYERS} with --opponents, got {players}")
     if not 0 <= opponents <= MAX_PLAYERS:
